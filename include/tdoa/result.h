@@ -1,0 +1,55 @@
+// The result of any method, as written to result files (schema: docs/RESULT.md).
+#pragma once
+
+#include <tdoa/configuration.h>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tdoa {
+
+// Status strings shared by the searches. Algebraic solvers add their own (docs/RESULT.md).
+namespace status {
+inline constexpr const char* kUnique = "UNIQUE";          // exactly one cluster of solutions
+inline constexpr const char* kAmbiguous = "AMBIGUOUS";    // several clusters, all listed
+inline constexpr const char* kInfeasible = "INFEASIBLE";  // proven: nothing explains the data
+inline constexpr const char* kIncomplete = "INCOMPLETE";  // a limit stopped the search
+inline constexpr const char* kTruth = "TRUTH";            // a simulated ground truth
+}  // namespace status
+
+// Axis-aligned box of receiver coordinates in the gauge frame (the search's variables).
+struct Box {
+  Eigen::VectorXd lower;
+  Eigen::VectorXd upper;
+};
+
+struct Solution {
+  Configuration configuration;        // gauge frame, length units of the instance
+  double max_residual = 0.0;          // max |t_ij - u_j - |M_i - S_j|/c| over heard entries
+  bool verified = false;              // max_residual <= eps, checked by verify_configuration
+  std::optional<Box> box;             // searches: the enclosure of this solution's cluster
+};
+
+struct Stats {
+  std::int64_t nodes = 0;
+  double seconds = 0.0;
+  int threads = 1;
+};
+
+struct Result {
+  std::string method;                 // "search", "simulate", a solver's name, ...
+  std::string status;                 // see namespace status
+  std::string message;                // one line for people, may be empty
+  int dim = 2;
+  std::string length_unit = "m";
+  std::string time_unit = "s";
+  std::optional<double> eps;          // the tolerance the result was computed for
+  std::vector<Solution> solutions;    // best first
+  Stats stats;
+};
+
+}  // namespace tdoa

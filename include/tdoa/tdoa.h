@@ -1,0 +1,13 @@
+// The whole public API of tdoa.
+#pragma once
+
+#include <tdoa/compare.h>
+#include <tdoa/configuration.h>
+#include <tdoa/errors.h>
+#include <tdoa/instance.h>
+#include <tdoa/instance_io.h>
+#include <tdoa/result.h>
+#include <tdoa/result_io.h>
+#include <tdoa/simulate.h>
+#include <tdoa/verify.h>
+#include <tdoa/version.h>

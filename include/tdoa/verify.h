@@ -1,0 +1,29 @@
+// Independent check that a configuration explains an instance within a tolerance.
+#pragma once
+
+#include <tdoa/configuration.h>
+#include <tdoa/instance.h>
+
+namespace tdoa {
+
+struct VerifyReport {
+  bool pass = false;         // every heard entry within eps
+  double max_residual = 0;   // max |t_ij - u_j - |M_i - S_j|/c|, time units
+  int worst_receiver = -1;   // where max_residual occurs (-1: nothing heard)
+  int worst_signal = -1;
+  int entries_checked = 0;
+  int violations = 0;        // entries with residual > eps
+};
+
+// Checks |t_ij - u_j - |M_i - S_j| / c| <= eps for every heard entry, with c the instance's
+// speed per time unit. In TOA mode the emission times are known to be zero (the times are times
+// of flight) and the configuration's emission times are ignored. The configuration must match
+// the instance's counts and dimension (std::invalid_argument otherwise).
+VerifyReport verify_configuration(const Instance& instance, const Configuration& configuration,
+                                  double eps);
+
+// The residual of one entry: t_ij - u_j - |M_i - S_j| / c (signed, time units).
+double entry_residual(const Instance& instance, const Configuration& configuration, int receiver,
+                      int signal);
+
+}  // namespace tdoa

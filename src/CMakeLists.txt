@@ -1,0 +1,28 @@
+add_library(tdoa
+  model/errors.cc
+  model/instance.cc
+  model/gauge.cc
+  io/text.cc
+  io/text_file.cc
+  io/json_util.cc
+  io/instance_checks.cc
+  io/instance_csv.cc
+  io/instance_json.cc
+  io/instance_files.cc
+  io/result_json.cc
+  check/verify.cc
+  check/compare.cc
+  simulate/simulate.cc
+)
+add_library(tdoa::tdoa ALIAS tdoa)
+
+target_include_directories(tdoa
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(tdoa PUBLIC cxx_std_20)
+target_compile_definitions(tdoa PRIVATE TDOA_VERSION_STRING="${PROJECT_VERSION}")
+target_link_libraries(tdoa
+  PUBLIC Eigen3::Eigen
+  # Header-only and used only inside the library: not part of the installed interface.
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:tdoa_warnings>)
+set_target_properties(tdoa PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

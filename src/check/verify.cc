@@ -1,0 +1,42 @@
+#include <tdoa/verify.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace tdoa {
+
+double entry_residual(const Instance& instance, const Configuration& configuration, int receiver,
+                      int signal) {
+  const double emission = instance.mode == Mode::kToa ? 0.0 : configuration.emission_times(signal);
+  const double distance = (configuration.receivers.col(receiver) - configuration.sources.col(signal)).norm();
+  return instance.times(receiver, signal) - emission - distance / instance.speed_per_time_unit();
+}
+
+VerifyReport verify_configuration(const Instance& instance, const Configuration& configuration,
+                                  double eps) {
+  if (configuration.dim() != instance.dim || configuration.num_receivers() != instance.num_receivers() ||
+      configuration.num_sources() != instance.num_signals() ||
+      configuration.emission_times.size() != instance.num_signals()) {
+    throw std::invalid_argument("verify_configuration: the configuration does not match the instance's "
+                                "dimension, receivers and signals");
+  }
+  VerifyReport report;
+  for (int j = 0; j < instance.num_signals(); ++j) {
+    for (int i = 0; i < instance.num_receivers(); ++i) {
+      if (!instance.heard(i, j)) continue;
+      const double residual = std::abs(entry_residual(instance, configuration, i, j));
+      ++report.entries_checked;
+      // A NaN residual (non-finite coordinates) is a violation, never a pass.
+      if (!(residual <= eps)) ++report.violations;
+      if (report.worst_receiver < 0 || !(residual <= report.max_residual)) {
+        report.max_residual = residual;
+        report.worst_receiver = i;
+        report.worst_signal = j;
+      }
+    }
+  }
+  report.pass = report.violations == 0;
+  return report;
+}
+
+}  // namespace tdoa
