@@ -30,6 +30,14 @@ int main(int argc, char** argv) {
       {"compare", tdoa::cli::add_compare_command(app)},
   };
 
+  // CLI11 would only say "A subcommand is required"; name the word it did not know.
+  if (argc > 1 && argv[1][0] != '-' && commands.count(argv[1]) == 0) {
+    std::string names;
+    for (const auto& entry : commands) names += (names.empty() ? "" : ", ") + entry.first;
+    std::cerr << "tdoa: unknown command '" << argv[1] << "' (commands: " << names << ")\n";
+    return to_int(ExitCode::kUsage);
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

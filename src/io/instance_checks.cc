@@ -246,7 +246,7 @@ void check_instance(const Instance& instance, const InstanceLocator& where) {
         throw InputError(where.entry(b, j),
                          what + " is larger than extent " + fmt(extent) + " allows (" + fmt(allowed) +
                              " " + unit + ": " + why + ", at speed " + fmt(instance.speed) +
-                             " per second, plus 2 eps); check the times, extent and speed");
+                             " " + instance.length_unit + "/s, plus 2 eps); check the times, extent and speed");
       }
     };
     for (int b = 0; b < n; ++b) {

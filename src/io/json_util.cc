@@ -2,6 +2,7 @@
 
 #include "io/text.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -60,6 +61,11 @@ Json parse_json_document(std::string_view text, const std::string& file) {
     // nlohmann's messages start with "[json.exception.parse_error.101] parse error at ...: ".
     if (const auto colon = reason.rfind(": "); colon != std::string::npos) reason = reason.substr(colon + 2);
     throw InputError({file, line, column}, "invalid JSON: " + reason);
+  } catch (const Json::exception& error) {
+    // Raised while parsing for numbers beyond double range; nlohmann gives no position.
+    std::string reason = error.what();
+    if (const auto bracket = reason.find("] "); bracket != std::string::npos) reason = reason.substr(bracket + 2);
+    throw InputError({file}, "invalid JSON: " + reason);
   }
 }
 
@@ -105,6 +111,14 @@ double json_number(const Json& value, const InputLocation& where) {
 }
 
 double JsonObjectReader::number(const char* key) const { return json_number(get(key), where(key)); }
+
+std::int64_t JsonObjectReader::integer(const char* key, std::int64_t lo, std::int64_t hi) const {
+  const double value = number(key);
+  if (value != std::floor(value) || value < static_cast<double>(lo) || value > static_cast<double>(hi)) {
+    throw InputError(where(key), "expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi));
+  }
+  return static_cast<std::int64_t>(value);
+}
 
 std::string JsonObjectReader::string(const char* key) const {
   const Json& value = get(key);

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -34,6 +35,7 @@ class JsonObjectReader {
   const Json& get(const char* key) const;  // required member
 
   double number(const char* key) const;
+  std::int64_t integer(const char* key, std::int64_t lo, std::int64_t hi) const;
   std::string string(const char* key) const;
   // A dim x count matrix from an array of `count` points with `dim` coordinates each.
   Eigen::MatrixXd points(const char* key, int dim) const;

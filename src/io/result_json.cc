@@ -53,9 +53,7 @@ Configuration read_configuration(const io::JsonObjectReader& reader, int dim) {
 }
 
 int read_dim(const io::JsonObjectReader& reader) {
-  const double dim = reader.number("dim");
-  if (dim != 2 && dim != 3) throw InputError(reader.where("dim"), "dim must be 2 or 3");
-  return static_cast<int>(dim);
+  return static_cast<int>(reader.integer("dim", 2, 3));
 }
 
 }  // namespace
@@ -110,7 +108,7 @@ Result parse_result_json(std::string_view text, const std::string& file) {
     throw InputError(root.where("format"), "format must be '" + std::string(kResultFormat) + "' or '" +
                                                kTruthFormat + "', not '" + format + "'");
   }
-  if (root.number("version") != kVersion) {
+  if (root.integer("version", 0, 1000) != kVersion) {
     throw InputError(root.where("version"), "unsupported version (this tdoa reads version 1)");
   }
   result.method = root.string("method");
@@ -141,9 +139,9 @@ Result parse_result_json(std::string_view text, const std::string& file) {
   }
   if (root.has("stats")) {
     const io::JsonObjectReader stats(root.get("stats"), file, "/stats");
-    if (stats.has("nodes")) result.stats.nodes = static_cast<std::int64_t>(stats.number("nodes"));
+    if (stats.has("nodes")) result.stats.nodes = stats.integer("nodes", 0, std::int64_t{1} << 62);
     if (stats.has("seconds")) result.stats.seconds = stats.number("seconds");
-    if (stats.has("threads")) result.stats.threads = static_cast<int>(stats.number("threads"));
+    if (stats.has("threads")) result.stats.threads = static_cast<int>(stats.integer("threads", 1, 1 << 20));
   }
   return result;
 }

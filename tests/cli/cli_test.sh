@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# End-to-end tests of the tdoa tool as a user runs it: exit codes, messages, outputs.
+# Usage: cli_test.sh TDOA_BINARY DATA_DIR BAD_INPUT_DIR
+set -u
+tdoa=$1 data=$2 bad=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0 failed=0
+
+# expect CODE PATTERN -- COMMAND...: exit code CODE and PATTERN (grep -E) in stdout+stderr.
+expect() {
+  local code=$1 pattern=$2
+  shift 3
+  local out status
+  out=$("$@" 2>&1)
+  status=$?
+  if [ "$status" -ne "$code" ] || ! grep -Eq -- "$pattern" <<<"$out"; then
+    echo "FAIL: $* -> exit $status (want $code), output:"
+    echo "$out" | sed 's/^/    /'
+    echo "    (wanted /$pattern/)"
+    failed=$((failed + 1))
+  else
+    passed=$((passed + 1))
+  fi
+}
+
+# check FILE: its content must be absent.
+expect_absent() {
+  if [ -e "$1" ]; then
+    echo "FAIL: $1 exists after a failed command"
+    failed=$((failed + 1))
+  else
+    passed=$((passed + 1))
+  fi
+}
+
+# Usage errors: exit 2.
+expect 2 "A subcommand is required|subcommand" -- "$tdoa"
+expect 2 "frobnicate" -- "$tdoa" frobnicate
+expect 2 "instance is required" -- "$tdoa" check
+expect 2 "setup" -- "$tdoa" simulate --setup nowhere -o "$work/x"
+expect 2 "at least 3 receivers" -- "$tdoa" simulate -n 2 -o "$work/x"
+printf 's,a,b,c\n1,0,0,0\n2,0,0,0\n' >"$work/no_eps.csv"
+printf '{"format": "tdoa-truth", "dim": 2, "receivers": [[0,0],[1,0],[0,1]], "sources": [[0,0],[0,0]], "emission_times": [0,0]}' >"$work/t.json"
+expect 2 "states no eps; give --eps" -- "$tdoa" verify "$work/no_eps.csv" "$work/t.json"
+expect 0 "Usage|usage" -- "$tdoa" --help
+expect 0 "^[0-9]+\.[0-9]+\.[0-9]+" -- "$tdoa" --version
+
+# Bad input: exit 3, with file, line, column and reason.
+expect 3 "ragged.csv:3:6: row has 3 cells but the header has 4" -- "$tdoa" check "$bad/ragged.csv"
+expect 3 "not_a_number.csv:2:5: time of 'b': 'abc' is not a number" -- "$tdoa" check "$bad/not_a_number.csv"
+expect 3 "infinite.csv:2:5: time of 'b': 'inf' is not finite" -- "$tdoa" check "$bad/infinite.csv"
+expect 3 "negative_speed.csv:1:3: speed must be positive" -- "$tdoa" check "$bad/negative_speed.csv"
+expect 3 "zero_speed.csv:1:3: speed must be positive" -- "$tdoa" check "$bad/zero_speed.csv"
+expect 3 "duplicate_receiver.csv:1:7: duplicate receiver name 'a'" -- "$tdoa" check "$bad/duplicate_receiver.csv"
+expect 3 "unknown_key.csv:1:3: unknown metadata key 'sped'; did you mean 'speed'\?" -- "$tdoa" check "$bad/unknown_key.csv"
+expect 3 "few_receivers.csv: too few receivers: 2; every method needs at least 3" -- "$tdoa" check "$bad/few_receivers.csv"
+expect 3 "few_signals.csv: too few signals: 1; every method needs at least 2" -- "$tdoa" check "$bad/few_signals.csv"
+expect 3 "heard_once.csv:3:1: signal '2' is heard by 1 receiver" -- "$tdoa" check "$bad/heard_once.csv"
+expect 3 "beyond_extent.csv:4:5: time difference 0.5 s between 'a' and 'b' is larger than extent 1 allows" -- "$tdoa" check "$bad/beyond_extent.csv"
+expect 3 "syntax.json:3:33: invalid JSON" -- "$tdoa" check "$bad/syntax.json"
+expect 3 "missing.csv: cannot open" -- "$tdoa" check "$work/missing.csv"
+
+# No partial output on any failure.
+expect 3 "cannot write" -- "$tdoa" simulate -o "$work/no/such/folder/x"
+expect_absent "$work/no"
+expect 3 "ragged.csv:3:6" -- "$tdoa" convert "$bad/ragged.csv" "$work/converted.json"
+expect_absent "$work/converted.json"
+
+# The bundled examples are valid, and their truths explain them.
+for f in "$data"/*.csv; do
+  expect 0 "valid instance" -- "$tdoa" check "$f"
+done
+expect 0 "^PASS" -- "$tdoa" verify "$data/room.csv" "$data/room.truth.json"
+expect 0 "^PASS" -- "$tdoa" verify "$data/unit-disc.csv" "$data/unit-disc.truth.json"
+
+# simulate -> verify on every setup, exact and noisy, CSV and JSON; compare truth with itself.
+for setup in unit-disc low-dimension far-field room; do
+  for noise in "" "--uniform-noise 1e-4" "--gaussian-noise 1e-4 --missing 0.2 -n 6"; do
+    for format in csv json; do
+      # shellcheck disable=SC2086
+      expect 0 "truth .*within eps" -- "$tdoa" simulate --setup "$setup" $noise --format "$format" -o "$work/s"
+      expect 0 "^PASS: max residual" -- "$tdoa" verify "$work/s.$format" "$work/s.truth.json"
+    done
+  done
+done
+expect 0 "receivers rms [0-9.e-]+ max [0-9.e-]+ m" -- "$tdoa" compare "$work/s.truth.json" "$work/s.truth.json"
+expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/s.truth.json" "$work/s.truth.json" --max-error 1e-9
+expect 0 "wrote" -- "$tdoa" convert "$work/s.json" "$work/s2.csv"
+expect 0 "^PASS" -- "$tdoa" verify "$work/s2.csv" "$work/s.truth.json"
+
+# A truth that does not explain the data: exit 6.
+expect 0 "NOT within eps" -- "$tdoa" simulate --setup room --outliers 0.2 --outlier-size 0.01 -o "$work/o"
+expect 6 "^FAIL: max residual" -- "$tdoa" verify "$work/o.csv" "$work/o.truth.json"
+expect 0 "^PASS" -- "$tdoa" verify "$work/o.csv" "$work/o.truth.json" --eps 0.011
+# A truth of another instance: exit 3 with the reason.
+expect 0 "wrote" -- "$tdoa" simulate -n 5 -o "$work/five"
+expect 0 "wrote" -- "$tdoa" simulate -n 4 -o "$work/four"
+expect 3 "five.truth.json: at /receivers: has 5 receivers but the instance has 4" -- "$tdoa" verify "$work/four.csv" "$work/five.truth.json"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
