@@ -13,7 +13,15 @@ add_library(tdoa
   check/verify.cc
   check/compare.cc
   simulate/simulate.cc
+  refine/refine.cc
+  search/band_test.cc
+  search/band_certificate.cc
+  search/clusters.cc
+  search/receiver_search.cc
+  search/search_report.cc
 )
+# Interval arithmetic switches the rounding mode: the compiler must not fold across it.
+set_source_files_properties(search/band_certificate.cc PROPERTIES COMPILE_OPTIONS "-frounding-math")
 add_library(tdoa::tdoa ALIAS tdoa)
 
 target_include_directories(tdoa
@@ -23,6 +31,7 @@ target_compile_features(tdoa PUBLIC cxx_std_20)
 target_compile_definitions(tdoa PRIVATE TDOA_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(tdoa
   PUBLIC Eigen3::Eigen
+  PRIVATE TBB::tbb
   # Header-only and used only inside the library: not part of the installed interface.
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:tdoa_warnings>)
 set_target_properties(tdoa PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

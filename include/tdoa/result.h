@@ -32,6 +32,8 @@ struct Solution {
   double max_residual = 0.0;          // max |t_ij - u_j - |M_i - S_j|/c| over heard entries
   bool verified = false;              // max_residual <= eps, checked by verify_configuration
   std::optional<Box> box;             // searches: the enclosure of this solution's cluster
+  std::int64_t box_count = 0;         // searches: how many boxes the cluster has
+  std::vector<Box> boxes;             // searches with --boxes: every box of the cluster
 };
 
 struct Stats {
@@ -49,6 +51,7 @@ struct Result {
   std::string time_unit = "s";
   std::optional<double> eps;          // the tolerance the result was computed for
   std::vector<Solution> solutions;    // best first
+  std::vector<Box> open;              // INCOMPLETE searches: the cells not yet decided
   Stats stats;
 };
 

@@ -30,6 +30,33 @@ io::Json numbers_json(const Eigen::VectorXd& values) {
   return out;
 }
 
+io::Json box_json(const Box& box) {
+  return {{"lower", numbers_json(box.lower)}, {"upper", numbers_json(box.upper)}};
+}
+
+io::Json boxes_json(const std::vector<Box>& boxes) {
+  io::Json out = io::Json::array();
+  for (const Box& box : boxes) out.push_back(box_json(box));
+  return out;
+}
+
+Box read_box(const io::JsonObjectReader& reader) {
+  Box box{reader.numbers("lower"), reader.numbers("upper")};
+  if (box.lower.size() != box.upper.size()) throw InputError(reader.where("upper"), "lower and upper differ in size");
+  return box;
+}
+
+std::vector<Box> read_boxes(const io::JsonObjectReader& parent, const char* key, const std::string& file) {
+  std::vector<Box> boxes;
+  if (!parent.has(key)) return boxes;
+  const io::Json& array = parent.get(key);
+  if (!array.is_array()) throw InputError(parent.where(key), "expected an array of boxes");
+  for (std::size_t k = 0; k < array.size(); ++k) {
+    boxes.push_back(read_box(io::JsonObjectReader(array[k], file, parent.child_pointer(key) + "/" + std::to_string(k))));
+  }
+  return boxes;
+}
+
 // JSON has no NaN or infinity: a value that is not finite is written as null.
 io::Json finite_or_null(double value) { return std::isfinite(value) ? io::Json(value) : io::Json(nullptr); }
 
@@ -75,10 +102,15 @@ std::string format_result_json(const Result& result) {
     add_configuration(s, solution.configuration);
     s["max_residual"] = finite_or_null(solution.max_residual);
     s["verified"] = solution.verified;
-    if (solution.box) s["box"] = {{"lower", numbers_json(solution.box->lower)}, {"upper", numbers_json(solution.box->upper)}};
+    if (solution.box) {
+      s["box"] = box_json(*solution.box);
+      s["box_count"] = solution.box_count;
+    }
+    if (!solution.boxes.empty()) s["boxes"] = boxes_json(solution.boxes);
     solutions.push_back(std::move(s));
   }
   out["solutions"] = std::move(solutions);
+  if (!result.open.empty()) out["open"] = boxes_json(result.open);
   out["stats"] = {{"nodes", result.stats.nodes}, {"seconds", result.stats.seconds}, {"threads", result.stats.threads}};
   return out.dump(2) + "\n";
 }
@@ -131,12 +163,12 @@ Result parse_result_json(std::string_view text, const std::string& file) {
     const io::Json& verified = reader.get("verified");
     if (!verified.is_boolean()) throw InputError(reader.where("verified"), "expected true or false");
     solution.verified = verified.get<bool>();
-    if (reader.has("box")) {
-      const io::JsonObjectReader box(reader.get("box"), file, reader.child_pointer("box"));
-      solution.box = Box{box.numbers("lower"), box.numbers("upper")};
-    }
+    if (reader.has("box")) solution.box = read_box(io::JsonObjectReader(reader.get("box"), file, reader.child_pointer("box")));
+    if (reader.has("box_count")) solution.box_count = reader.integer("box_count", 0, std::int64_t{1} << 62);
+    solution.boxes = read_boxes(reader, "boxes", file);
     result.solutions.push_back(std::move(solution));
   }
+  result.open = read_boxes(root, "open", file);
   if (root.has("stats")) {
     const io::JsonObjectReader stats(root.get("stats"), file, "/stats");
     if (stats.has("nodes")) result.stats.nodes = stats.integer("nodes", 0, std::int64_t{1} << 62);

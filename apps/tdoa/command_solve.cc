@@ -1,0 +1,135 @@
+// tdoa solve FILE: the certified receiver search, with a readable summary and a result file.
+#include "commands.h"
+#include "report.h"
+
+#include <tdoa/errors.h>
+#include <tdoa/instance_io.h>
+#include <tdoa/result_io.h>
+#include <tdoa/search.h>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+
+namespace tdoa::cli {
+namespace {
+
+std::atomic<bool> interrupted{false};
+extern "C" void on_interrupt(int) { interrupted.store(true); }
+
+struct SolveArguments {
+  std::string instance;
+  std::string eps;
+  double extent = 0, width = 0;
+  int threads = 0;
+  std::string strategy = "default";
+  std::string out;
+  bool boxes = false, quiet = false;
+  double max_seconds = std::numeric_limits<double>::infinity();
+  std::int64_t max_nodes = 0;
+  double max_memory_mb = 4096;
+};
+
+std::string coordinate_range(double lo, double hi) { return "[" + figure(lo) + ", " + figure(hi) + "]"; }
+
+void print_summary(const Instance& instance, const SearchResult& result) {
+  std::cout << result.brief_report();
+  for (std::size_t k = 0; k < result.clusters.size(); ++k) {
+    const SearchCluster& cluster = result.clusters[k];
+    const Solution& s = cluster.representative;
+    std::cout << "cluster " << k + 1 << ": " << cluster.boxes << " box(es), representative "
+              << (s.verified ? "verified" : "NOT verified") << ", max residual " << figure(s.max_residual) << " "
+              << to_string(instance.time_unit) << ", " << s.configuration.num_sources() << " sources\n";
+    if (k >= 3 && result.clusters.size() > 5) {
+      std::cout << "  (" << result.clusters.size() - k - 1 << " more clusters in the result file)\n";
+      break;
+    }
+    std::printf("  %-12s %14s %14s   %-26s %-26s\n", "receiver", "x", "y", "x range", "y range");
+    for (int i = 0; i < instance.num_receivers(); ++i) {
+      std::string xr = "fixed", yr = "fixed";
+      if (i >= 1) {
+        const int x = i == 1 ? 0 : 2 * i - 3;
+        xr = coordinate_range(cluster.hull.lower(x), cluster.hull.upper(x));
+        if (i >= 2) yr = coordinate_range(cluster.hull.lower(x + 1), cluster.hull.upper(x + 1));
+      }
+      std::printf("  %-12s %14.6g %14.6g   %-26s %-26s\n", instance.receivers[static_cast<std::size_t>(i)].c_str(),
+                  s.configuration.receivers(0, i), s.configuration.receivers(1, i), xr.c_str(), yr.c_str());
+    }
+  }
+}
+
+}  // namespace
+
+Run add_solve_command(CLI::App& app) {
+  CLI::App* command = app.add_subcommand(
+      "solve", "Certified search for every receiver configuration that explains the data (plane, TDOA)");
+  auto a = std::make_shared<SolveArguments>();
+  command->add_option("instance", a->instance, "Instance file")->required();
+  command->add_option("--eps", a->eps, "Timing tolerance in the instance's time unit (default: the instance's)");
+  command->add_option("--extent", a->extent, "Radius around receiver 1 holding everything (default: the instance's)");
+  command->add_option("--width", a->width, "Target box radius (default: c*eps, at least 1e-4 x extent)");
+  command->add_option("--threads", a->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  command->add_option("--strategy", a->strategy, "default, or paper (Schindelhauer & Wendeberg's Algorithm 1)")
+      ->check(CLI::IsMember({"default", "paper"}))->capture_default_str();
+  command->add_option("-o,--out", a->out, "Write the result (JSON) here");
+  command->add_flag("--boxes", a->boxes, "Include every solution box in the result file");
+  command->add_option("--max-seconds", a->max_seconds, "Stop after this many seconds (INCOMPLETE)");
+  command->add_option("--max-nodes", a->max_nodes, "Stop after this many nodes (INCOMPLETE)");
+  command->add_option("--max-memory", a->max_memory_mb, "Stop when kept boxes need more MB (INCOMPLETE)")->capture_default_str();
+  command->add_flag("-q,--quiet", a->quiet, "No progress line");
+
+  return [a] {
+    const Instance instance = read_instance(a->instance);
+    SearchOptions options;
+    if (!a->eps.empty()) {
+      std::string reason;
+      char* end = nullptr;
+      const double eps = std::strtod(a->eps.c_str(), &end);
+      if (end == a->eps.c_str() || *end != '\0' || !(eps >= 0)) throw UsageError("--eps takes a number >= 0");
+      options.eps = eps;
+    }
+    if (a->extent > 0) options.extent = a->extent;
+    if (a->width > 0) options.width = a->width;
+    options.threads = a->threads;
+    options.strategy = a->strategy == "paper" ? SearchStrategy::kPaper : SearchStrategy::kDefault;
+    options.max_seconds = a->max_seconds;
+    options.max_nodes = a->max_nodes;
+    options.max_memory = static_cast<std::int64_t>(a->max_memory_mb * 1024 * 1024);
+    options.keep_boxes = a->boxes;
+    options.cancel = &interrupted;
+    if (!a->quiet && ::isatty(STDERR_FILENO)) {
+      options.progress = [](const SearchProgress& p) {
+        std::fprintf(stderr, "\r  %.1f s: %lld nodes (%.0f/s), %lld solution boxes, width %.3g   ",
+                     p.seconds, static_cast<long long>(p.nodes), static_cast<double>(p.nodes) / p.seconds,
+                     static_cast<long long>(p.solution_boxes), p.smallest_width);
+        std::fflush(stderr);
+      };
+    }
+    if (const std::string error = options.validate(instance); !error.empty()) throw UsageError(error);
+
+    std::signal(SIGINT, on_interrupt);
+    const SearchResult result = search_receivers(instance, options);
+    std::signal(SIGINT, SIG_DFL);
+    if (options.progress) std::fprintf(stderr, "\n");
+    if (interrupted.load()) std::cout << "interrupted (Ctrl-C)\n";
+
+    std::cout << "solve " << a->instance << " (" << instance.num_receivers() << " receivers, "
+              << instance.num_signals() << " signals)\n";
+    print_summary(instance, result);
+    if (!a->out.empty()) {
+      write_result(result.to_result(instance), a->out);
+      std::cout << "wrote " << a->out << "\n";
+    }
+    switch (result.status) {
+      case SearchStatus::kInfeasible: return static_cast<int>(ExitCode::kNoSolution);
+      case SearchStatus::kIncomplete: return static_cast<int>(ExitCode::kIncomplete);
+      default: return static_cast<int>(ExitCode::kOk);
+    }
+  };
+}
+
+}  // namespace tdoa::cli

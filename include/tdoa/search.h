@@ -1,0 +1,91 @@
+// The certified receiver search in the plane (Schindelhauer & Wendeberg, made rigorous): a
+// branch-and-bound over the receiver coordinates in the gauge frame that discards a box only when
+// interval arithmetic proves that no source explains some signal within eps anywhere in it. What
+// survives encloses every configuration within the extent that explains the data.
+#pragma once
+
+#include <tdoa/instance.h>
+#include <tdoa/result.h>
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tdoa {
+
+enum class SearchStrategy {
+  // Depth-first, bisecting the widest coordinate, reusing each signal's last feasible direction.
+  kDefault,
+  // Schindelhauer & Wendeberg's Algorithm 1: breadth-first, all 2^(2n-3) children per cell, the
+  // cell's half-diagonal as its tolerance (plus eps, so that noisy data stay sound).
+  kPaper,
+};
+
+enum class SearchStatus {
+  kUnique,      // finished; what survived is one cluster and the data determine the receivers
+  kAmbiguous,   // finished; several clusters, or the data leave degrees of freedom
+  kInfeasible,  // finished; proven that nothing within the extent explains the data at eps
+  kIncomplete,  // a time, node or memory limit, or a cancel request, stopped the search
+};
+const char* to_string(SearchStatus status);
+
+// Called from the search thread that happens to report, at most every progress_interval s.
+struct SearchProgress {
+  std::int64_t nodes = 0;
+  std::int64_t solution_boxes = 0;
+  double seconds = 0;
+  double smallest_width = 0;  // the narrowest box examined so far (L-infinity radius)
+};
+
+struct SearchOptions {
+  std::optional<double> eps;     // time units; default: the instance's eps (one is required)
+  std::optional<double> extent;  // default: the instance's, else 4 x the largest time difference
+  std::optional<double> width;   // target box radius; default c * eps, not below 1e-4 x extent
+  int threads = 0;               // 0: all cores
+  SearchStrategy strategy = SearchStrategy::kDefault;
+  double max_seconds = std::numeric_limits<double>::infinity();
+  std::int64_t max_nodes = 0;            // 0: no limit
+  std::int64_t max_memory = 4LL << 30;   // bytes for boxes kept (solutions and open cells)
+  bool keep_boxes = false;               // return every solution box, not only cluster hulls
+  const std::atomic<bool>* cancel = nullptr;  // set to true to stop (Ctrl-C)
+  std::function<void(const SearchProgress&)> progress;
+  double progress_interval = 0.5;
+
+  // Empty if the options suit the instance, else the reason.
+  std::string validate(const Instance& instance) const;
+};
+
+// One connected group of solution boxes: one distinct solution (or a continuum of them).
+struct SearchCluster {
+  Box hull;                    // smallest box holding all of the cluster's boxes
+  std::int64_t boxes = 0;
+  Solution representative;     // refined from a box centre, then checked by verify
+};
+
+struct SearchResult {
+  SearchStatus status = SearchStatus::kIncomplete;
+  std::string message;
+  double eps = 0, extent = 0, width = 0;     // what the search used
+  bool extent_defaulted = false;
+  int degrees_of_freedom = 0;                // unknowns - heard entries (> 0: under-determined)
+  std::vector<SearchCluster> clusters;       // largest first
+  std::vector<Box> boxes;                    // with keep_boxes: every solution box
+  std::vector<Box> open;                     // INCOMPLETE: cells not yet decided
+  std::int64_t nodes = 0;
+  std::int64_t uncertified = 0;              // double said empty, intervals could not confirm: kept
+  std::int64_t max_open = 0;
+  double seconds = 0;
+  int threads = 1;
+
+  std::string brief_report() const;
+  Result to_result(const Instance& instance) const;  // the result-file form
+};
+
+// Throws std::invalid_argument if options.validate(instance) is not empty.
+SearchResult search_receivers(const Instance& instance, const SearchOptions& options);
+
+}  // namespace tdoa

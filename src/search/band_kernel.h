@@ -1,0 +1,119 @@
+// The per-signal band test, written once for any number type: double for the fast test and
+// CGAL::Interval_nt for the certificate (band_certificate.cc).
+//
+// Geometry. Fix one heard receiver as the focus F (its box centre). For another heard receiver k
+// with box centre C_k, the signal allows the source S only where
+//     a_k <= |C_k - S| - |F - S| <= b_k,   [a_k, b_k] = (d_k - d_F) -+ (2 c eps + r_k + r_F),
+// a hyperbolic band widened by the radii r of both receivers' boxes (each |M - S| moves by at
+// most the radius of M's box) and by the timing tolerance of both entries. Along a ray
+// S = F + rho e, f_k(rho) = |C' - rho e| - rho (C' = C_k - F) falls monotonically from |C'| to
+// -C'.e, so each band is one interval of rho, with ends g(x) = (|C'|^2 - x^2) / (2 (C'.e + x)).
+// A cone of directions is empty when the largest lower end exceeds the smallest upper end for
+// every direction in it; bounding C'.e over the cone makes that a test of a few flops per band.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tdoa::search::kernel {
+
+// Directions are points p(t) on the boundary of the square [-1, 1]^2, t in [0, 8): side s = t/2
+// is traversed counter-clockwise. A cone [t0, t1] never crosses a corner of the square.
+inline void square_point(double t, double* x, double* y) {
+  const int side = static_cast<int>(t / 2);
+  const double u = t - 2 * side;  // exact for the dyadic t the search produces
+  switch (side & 3) {
+    case 0: *x = 1, *y = -1 + u; break;
+    case 1: *x = 1 - u, *y = 1; break;
+    case 2: *x = -1, *y = 1 - u; break;
+    default: *x = -1 + u, *y = -1; break;
+  }
+}
+
+// Number-type policy: "certainly" and "possibly" comparisons and the bounds of a value.
+struct DoubleOps {
+  using NT = double;
+  static bool certainly_less(double a, double b) { return a < b; }
+  static bool possibly_less_equal(double a, double b) { return a <= b; }
+  static double lower(double a) { return a; }
+  static double upper(double a) { return a; }
+  static double sqrt(double a) { return std::sqrt(a); }
+  static double from(double a) { return a; }
+  static double max(double a, double b) { return std::max(a, b); }
+  static double min(double a, double b) { return std::min(a, b); }
+};
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// One band of one signal around the focus, in the form the cone test uses.
+template <class NT>
+struct Band {
+  NT cx, cy;   // C' = C_k - F
+  NT norm;     // |C'|
+  NT squared;  // |C'|^2
+  NT a, b;     // the band: a <= f_k <= b
+};
+
+// Lower end of the rho-interval allowed by f <= b, for C'.e <= q_hi on the cone.
+template <class Ops, class NT>
+double rho_lower(const Band<NT>& band, const NT& q_hi) {
+  if (Ops::possibly_less_equal(band.norm, band.b)) return 0;  // f(0) = |C'| <= b
+  const NT denominator = q_hi + band.b;
+  if (Ops::certainly_less(Ops::from(0), denominator)) {
+    return std::max(0.0, Ops::lower((band.squared - band.b * band.b) / (2 * denominator)));
+  }
+  if (Ops::certainly_less(denominator, Ops::from(0))) return kInfinity;  // f > -C'.e > b
+  return 0;
+}
+
+// Upper end of the rho-interval allowed by f >= a, for C'.e >= q_lo on the cone.
+template <class Ops, class NT>
+double rho_upper(const Band<NT>& band, const NT& q_lo) {
+  if (Ops::certainly_less(band.norm, band.a)) return -kInfinity;  // f <= |C'| < a
+  const NT denominator = q_lo + band.a;
+  if (!Ops::certainly_less(Ops::from(0), denominator)) return kInfinity;  // f > -C'.e >= a
+  return Ops::upper((band.squared - band.a * band.a) / (2 * denominator));
+}
+
+// The range [q_lo, q_hi] of C'.e over the cone of directions between unit vectors e0 and e1
+// (counter-clockwise, less than a half turn apart). It is attained at an end of the cone unless
+// C' (for the maximum) or -C' (for the minimum) points into the cone.
+template <class Ops, class NT>
+void dot_range(const Band<NT>& band, const NT& e0x, const NT& e0y, const NT& e1x, const NT& e1y,
+               NT* q_lo, NT* q_hi) {
+  const NT q0 = band.cx * e0x + band.cy * e0y;
+  const NT q1 = band.cx * e1x + band.cy * e1y;
+  const NT cross0 = e0x * band.cy - e0y * band.cx;  // > 0: C' is counter-clockwise of e0
+  const NT cross1 = band.cx * e1y - band.cy * e1x;  // > 0: C' is clockwise of e1
+  const bool maybe_inside = Ops::possibly_less_equal(Ops::from(0), cross0) &&
+                            Ops::possibly_less_equal(Ops::from(0), cross1);
+  const bool maybe_opposite = Ops::possibly_less_equal(cross0, Ops::from(0)) &&
+                              Ops::possibly_less_equal(cross1, Ops::from(0));
+  *q_hi = maybe_inside ? band.norm : Ops::max(q0, q1);
+  *q_lo = maybe_opposite ? NT(-band.norm) : Ops::min(q0, q1);
+}
+
+// Whether the cone of directions [t0, t1] is certainly empty for all bands: some lower end
+// exceeds some upper end (or rho_max, or is infinite) for every direction in the cone.
+template <class Ops, class NT, class Bands>
+bool cone_is_empty(const Bands& bands, int count, double t0, double t1, double rho_max) {
+  double p0x, p0y, p1x, p1y;
+  square_point(t0, &p0x, &p0y);
+  square_point(t1 == 8 ? 0 : t1, &p1x, &p1y);
+  if (t1 == 8) p1x = 1, p1y = -1;  // the end of side 3 is the start of side 0
+  const NT n0 = Ops::sqrt(NT(p0x) * p0x + NT(p0y) * p0y);
+  const NT n1 = Ops::sqrt(NT(p1x) * p1x + NT(p1y) * p1y);
+  const NT e0x = NT(p0x) / n0, e0y = NT(p0y) / n0, e1x = NT(p1x) / n1, e1y = NT(p1y) / n1;
+  double lower = 0, upper = rho_max;  // rho_max: an upper bound, rounded up by the caller
+  for (int k = 0; k < count; ++k) {
+    NT q_lo, q_hi;
+    dot_range<Ops>(bands[k], e0x, e0y, e1x, e1y, &q_lo, &q_hi);
+    lower = std::max(lower, rho_lower<Ops>(bands[k], q_hi));
+    upper = std::min(upper, rho_upper<Ops>(bands[k], q_lo));
+    if (lower > upper) return true;
+  }
+  return false;
+}
+
+}  // namespace tdoa::search::kernel

@@ -1,0 +1,80 @@
+// Does any source position explain one signal, given boxes for the receivers? The fast test in
+// double precision, and the certificate that must confirm every "empty" before a box is pruned.
+#pragma once
+
+#include <tdoa/instance.h>
+
+#include <vector>
+
+namespace tdoa::search {
+
+// One receiver's box in the plane, with a centre and a radius: every point of the box is within
+// `radius` of (cx, cy). The certificate recomputes the radius rigorously from the bounds.
+struct ReceiverBox {
+  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
+  double cx = 0, cy = 0, radius = 0;
+};
+
+// What the test needs of the instance, fixed for a whole search.
+struct BandProblem {
+  double speed = 1;                   // length units per second
+  TimeUnit time_unit = TimeUnit::kSeconds;
+  double sample_rate = 0;
+  double eps = 0;                     // time units
+  double extent = 1;                  // sources lie within this distance of receiver 1
+  double speed_per_unit = 1;          // double approximation of speed per time unit
+};
+
+// One signal: the receivers that heard it (the first is the focus) and their arrival times.
+struct SignalData {
+  std::vector<int> heard;
+  std::vector<double> time;           // time units, as in the instance
+  std::vector<double> range;          // speed_per_unit * time, double
+};
+
+enum class Verdict {
+  kFeasible,  // a direction from the focus was found along which every band admits a source
+  kEmpty,     // in double precision no direction admits one (still to be certified)
+  kUnknown,   // neither could be shown within the cone depth limit: keep the box
+};
+
+// Scratch space and the last proof of emptiness; one per thread.
+class BandTester {
+ public:
+  explicit BandTester(const BandProblem& problem) : problem_(problem) {}
+
+  // Tests signal `signal` against the receiver boxes. `witness` is a direction parameter in
+  // [0, 8) (see band_kernel.h): tried first, and updated when a feasible direction is found.
+  Verdict test(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness);
+
+  // After test() returned kEmpty: re-checks every cone of that proof in interval arithmetic
+  // under protected rounding, with data, tolerance and radii enclosed rigorously. Returns true
+  // only if emptiness is certain.
+  bool certify_last_empty(const SignalData& signal, const std::vector<ReceiverBox>& boxes) const;
+
+  // A source position along direction `t` (from the focus) that satisfies every band, if any:
+  // the middle of the feasible stretch of the ray. Used to build representatives.
+  bool source_along(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double t,
+                    double* x, double* y) const;
+
+  // Cones examined by test() since construction (for statistics and benchmarks).
+  long long cones() const { return cones_; }
+
+ private:
+  struct Cone {
+    double t0, t1;
+    int depth;
+  };
+  const BandProblem& problem_;
+  std::vector<Cone> stack_;
+  std::vector<Cone> empty_leaves_;
+  long long cones_ = 0;
+};
+
+// Certified: true only if receiver box `box` has no point within `extent` of the origin.
+bool certainly_outside_extent(const ReceiverBox& box, double extent);
+
+// The tightest rigorous radius of a box around a centre (interval arithmetic, rounded up).
+double certified_radius(double x_lo, double x_hi, double y_lo, double y_hi, double cx, double cy);
+
+}  // namespace tdoa::search

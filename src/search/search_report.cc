@@ -1,0 +1,48 @@
+// How a search result reads: a one-paragraph report and the result-file form.
+#include <tdoa/search.h>
+
+#include <cstdio>
+
+namespace tdoa {
+namespace {
+
+std::string figure(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", value);
+  return buffer;
+}
+
+}  // namespace
+
+std::string SearchResult::brief_report() const {
+  std::string report = std::string(to_string(status)) + ": " + message + "\n";
+  report += "  " + std::to_string(clusters.size()) + " cluster(s), " + std::to_string(nodes) + " nodes in " +
+            figure(seconds) + " s on " + std::to_string(threads) + " thread(s)\n";
+  report += "  eps " + figure(eps) + ", extent " + figure(extent) +
+            (extent_defaulted ? " (default: 4 x the largest time difference; set --extent)" : "") +
+            ", width " + figure(width) + "\n";
+  if (uncertified > 0) {
+    report += "  " + std::to_string(uncertified) +
+              " cell test(s) looked empty in double precision but could not be certified; those cells were kept\n";
+  }
+  return report;
+}
+
+Result SearchResult::to_result(const Instance& instance) const {
+  Result result;
+  result.method = "search";
+  result.status = to_string(status);
+  result.message = message;
+  result.dim = instance.dim;
+  result.length_unit = instance.length_unit;
+  result.time_unit = to_string(instance.time_unit);
+  result.eps = eps;
+  for (const SearchCluster& cluster : clusters) result.solutions.push_back(cluster.representative);
+  result.open = open;
+  result.stats.nodes = nodes;
+  result.stats.seconds = seconds;
+  result.stats.threads = threads;
+  return result;
+}
+
+}  // namespace tdoa
