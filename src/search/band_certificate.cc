@@ -78,6 +78,11 @@ bool BandTester::certify_last_empty(const SignalData& signal, const std::vector<
   const Interval focus_range = c * Interval(signal.time[0]);
 
   const int count = static_cast<int>(signal.heard.size()) - 1;
+  std::vector<kernel::Member<Interval>> members(signal.heard.size());
+  for (std::size_t k = 0; k < signal.heard.size(); ++k) {
+    const ReceiverBox& box = boxes[static_cast<std::size_t>(signal.heard[k])];
+    members[k] = {Interval(box.cx), Interval(box.cy), c * Interval(signal.time[k]), eps_len + radius(signal.heard[k])};
+  }
   std::vector<kernel::Band<Interval>> bands(static_cast<std::size_t>(count));
   for (int k = 0; k < count; ++k) {
     const int receiver = signal.heard[static_cast<std::size_t>(k) + 1];
@@ -108,7 +113,7 @@ bool BandTester::certify_last_empty(const SignalData& signal, const std::vector<
   while (!pieces.empty()) {
     const Piece piece = pieces.back();
     pieces.pop_back();
-    if (kernel::cone_is_empty<IntervalOps, Interval>(bands, count, piece.t0, piece.t1, rho_max)) continue;
+    if (kernel::cone_is_empty<IntervalOps, Interval>(bands, count, members, piece.t0, piece.t1, rho_max)) continue;
     if (piece.extra >= kExtraDepth) return false;
     const double middle = 0.5 * (piece.t0 + piece.t1);
     pieces.push_back({piece.t0, middle, piece.extra + 1});

@@ -55,6 +55,37 @@ struct Band {
   NT a, b;     // the band: a <= f_k <= b
 };
 
+// Every heard receiver of the signal, for the exact condition: some emission w has
+// |d_i - w - |C_i - S|| <= tau_i for all i, with tau_i = c eps + r_i (the band test above only uses
+// the pairs with the focus, which allows the implied emission times to spread by 4 eps).
+template <class NT>
+struct Member {
+  NT cx, cy;  // box centre
+  NT d;       // range c * t
+  NT tau;     // c * eps + box radius
+};
+
+// Whether no emission time fits for any source in the box [x_lo, x_hi] x [y_lo, y_hi]: the
+// latest earliest emission max_i (d_i - tau_i - |C_i - S|) exceeds the earliest latest one.
+template <class Ops, class NT, class Members>
+bool spread_is_empty(const Members& members, int count, double x_lo, double x_hi, double y_lo, double y_hi) {
+  double earliest_upper = kInfinity, latest_lower = -kInfinity;
+  for (int i = 0; i < count; ++i) {
+    const NT& cx = members[i].cx;
+    const NT& cy = members[i].cy;
+    const NT gx = Ops::max(Ops::max(NT(x_lo) - cx, cx - x_hi), Ops::from(0));
+    const NT gy = Ops::max(Ops::max(NT(y_lo) - cy, cy - y_hi), Ops::from(0));
+    const NT fx = Ops::max(cx - x_lo, NT(x_hi) - cx);
+    const NT fy = Ops::max(cy - y_lo, NT(y_hi) - cy);
+    const NT nearest = Ops::sqrt(gx * gx + gy * gy);
+    const NT farthest = Ops::sqrt(fx * fx + fy * fy);
+    latest_lower = std::max(latest_lower, Ops::lower(members[i].d - members[i].tau - farthest));
+    earliest_upper = std::min(earliest_upper, Ops::upper(members[i].d + members[i].tau - nearest));
+    if (latest_lower > earliest_upper) return true;
+  }
+  return false;
+}
+
 // Lower end of the rho-interval allowed by f <= b, for C'.e <= q_hi on the cone.
 template <class Ops, class NT>
 double rho_lower(const Band<NT>& band, const NT& q_hi) {
@@ -96,8 +127,9 @@ void dot_range(const Band<NT>& band, const NT& e0x, const NT& e0y, const NT& e1x
 
 // Whether the cone of directions [t0, t1] is certainly empty for all bands: some lower end
 // exceeds some upper end (or rho_max, or is infinite) for every direction in the cone.
-template <class Ops, class NT, class Bands>
-bool cone_is_empty(const Bands& bands, int count, double t0, double t1, double rho_max) {
+template <class Ops, class NT, class Bands, class Members>
+bool cone_is_empty(const Bands& bands, int count, const Members& members, double t0, double t1,
+                   double rho_max) {
   double p0x, p0y, p1x, p1y;
   square_point(t0, &p0x, &p0y);
   square_point(t1 == 8 ? 0 : t1, &p1x, &p1y);
@@ -113,7 +145,19 @@ bool cone_is_empty(const Bands& bands, int count, double t0, double t1, double r
     upper = std::min(upper, rho_upper<Ops>(bands[k], q_lo));
     if (lower > upper) return true;
   }
-  return false;
+  // The sources the focus bands leave lie in the sector {F + rho e : rho in [lower, upper], e in
+  // the cone}. Its bounding box is spanned by its four corners: cones start and end on the axes
+  // and diagonals, so no cone's arc passes an axis inside. Test all receivers together on it.
+  double x_lo = kInfinity, x_hi = -kInfinity, y_lo = kInfinity, y_hi = -kInfinity;
+  for (const double rho : {lower, upper}) {
+    for (int end = 0; end < 2; ++end) {
+      const NT x = members[0].cx + NT(rho) * (end == 0 ? e0x : e1x);
+      const NT y = members[0].cy + NT(rho) * (end == 0 ? e0y : e1y);
+      x_lo = std::min(x_lo, Ops::lower(x)), x_hi = std::max(x_hi, Ops::upper(x));
+      y_lo = std::min(y_lo, Ops::lower(y)), y_hi = std::max(y_hi, Ops::upper(y));
+    }
+  }
+  return spread_is_empty<Ops, NT>(members, count + 1, x_lo, x_hi, y_lo, y_hi);
 }
 
 }  // namespace tdoa::search::kernel

@@ -7,11 +7,22 @@
 namespace tdoa::search {
 namespace {
 
-constexpr int kMaxConeDepth = 26;      // below 2^-26 of a side, give up and keep the box
+constexpr int kMaxConeDepth = 12;      // below 2^-12 of a side, give up and keep the box
 constexpr int kInitialCones = 8;       // half-sides of the square: 45 degrees each
 
 using kernel::Band;
 using kernel::DoubleOps;
+
+using kernel::Member;
+
+// Every heard receiver with its range and tolerance; the focus first.
+void make_members(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len,
+                  Member<double>* members) {
+  for (std::size_t k = 0; k < signal.heard.size(); ++k) {
+    const ReceiverBox& box = boxes[static_cast<std::size_t>(signal.heard[k])];
+    members[k] = {box.cx, box.cy, signal.range[k], eps_len + box.radius};
+  }
+}
 
 // Bands of the signal around its focus, in double precision.
 int make_bands(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len,
@@ -40,24 +51,10 @@ double rho_max_of(const SignalData& signal, const std::vector<ReceiverBox>& boxe
   return extent + std::hypot(focus.cx, focus.cy) + focus.radius;
 }
 
-// The stretch [lower, upper] of rho that every band allows along direction t.
-void feasible_stretch(const Band<double>* bands, int count, double t, double rho_max, double* lower_out,
-                      double* upper_out, double* ex_out, double* ey_out) {
-  double px, py;
-  kernel::square_point(t, &px, &py);
-  const double norm = std::hypot(px, py);
-  const double ex = px / norm, ey = py / norm;
-  double lower = 0, upper = rho_max;
-  for (int k = 0; k < count; ++k) {
-    const double q = bands[k].cx * ex + bands[k].cy * ey;
-    lower = std::max(lower, kernel::rho_lower<DoubleOps>(bands[k], q));
-    upper = std::min(upper, kernel::rho_upper<DoubleOps>(bands[k], q));
-  }
-  *lower_out = lower, *upper_out = upper, *ex_out = ex, *ey_out = ey;
-}
-
-// Whether some rho works along the single direction t.
-bool direction_is_feasible(const Band<double>* bands, int count, double t, double rho_max) {
+// A source along direction t that satisfies the exact condition for every receiver: among a few
+// points of the stretch of rho that the focus bands allow, the first where an emission time fits.
+bool feasible_point(const Band<double>* bands, int count, const Member<double>* members, double t,
+                    double rho_max, double* sx, double* sy) {
   double px, py;
   kernel::square_point(t, &px, &py);
   const double norm = std::hypot(px, py);
@@ -69,23 +66,37 @@ bool direction_is_feasible(const Band<double>* bands, int count, double t, doubl
     upper = std::min(upper, kernel::rho_upper<DoubleOps>(bands[k], q));
     if (lower > upper) return false;
   }
-  return true;
+  for (const double share : {0.5, 0.25, 0.75, 0.0, 1.0}) {
+    const double rho = lower + share * (upper - lower);
+    const double x = members[0].cx + rho * ex, y = members[0].cy + rho * ey;
+    double latest = -kernel::kInfinity, earliest = kernel::kInfinity;
+    for (int i = 0; i <= count; ++i) {
+      const double distance = std::hypot(members[i].cx - x, members[i].cy - y);
+      latest = std::max(latest, members[i].d - members[i].tau - distance);
+      earliest = std::min(earliest, members[i].d + members[i].tau - distance);
+    }
+    if (latest <= earliest) {
+      *sx = x, *sy = y;
+      return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace
 
 Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness) {
-  Band<double> bands[64];
-  std::vector<Band<double>> heap_bands;
-  Band<double>* b = bands;
-  if (signal.heard.size() > 65) {
-    heap_bands.resize(signal.heard.size());
-    b = heap_bands.data();
-  }
-  const int count = make_bands(signal, boxes, problem_.speed_per_unit * problem_.eps, b);
+  const std::size_t heard = signal.heard.size();
+  if (bands_.size() < heard) bands_.resize(heard), members_.resize(heard);
+  Band<double>* b = bands_.data();
+  Member<double>* m = members_.data();
+  const double eps_len = problem_.speed_per_unit * problem_.eps;
+  const int count = make_bands(signal, boxes, eps_len, b);
+  make_members(signal, boxes, eps_len, m);
   const double rho_max = rho_max_of(signal, boxes, problem_.extent);
 
-  if (direction_is_feasible(b, count, *witness, rho_max)) return Verdict::kFeasible;
+  double x, y;
+  if (feasible_point(b, count, m, *witness, rho_max, &x, &y)) return Verdict::kFeasible;
 
   stack_.clear();
   empty_leaves_.clear();
@@ -94,12 +105,12 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
     const Cone cone = stack_.back();
     stack_.pop_back();
     ++cones_;
-    if (kernel::cone_is_empty<DoubleOps, double>(b, count, cone.t0, cone.t1, rho_max)) {
+    if (kernel::cone_is_empty<DoubleOps, double>(b, count, m, cone.t0, cone.t1, rho_max)) {
       empty_leaves_.push_back(cone);
       continue;
     }
     const double middle = 0.5 * (cone.t0 + cone.t1);
-    if (direction_is_feasible(b, count, middle, rho_max)) {
+    if (feasible_point(b, count, m, middle, rho_max, &x, &y)) {
       *witness = middle;
       return Verdict::kFeasible;
     }
@@ -113,15 +124,11 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
 bool BandTester::source_along(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double t,
                               double* x, double* y) const {
   std::vector<Band<double>> bands(signal.heard.size());
-  const int count = make_bands(signal, boxes, problem_.speed_per_unit * problem_.eps, bands.data());
-  double lower, upper, ex, ey;
-  feasible_stretch(bands.data(), count, t, rho_max_of(signal, boxes, problem_.extent), &lower, &upper, &ex, &ey);
-  if (lower > upper) return false;
-  const ReceiverBox& focus = boxes[static_cast<std::size_t>(signal.heard[0])];
-  const double rho = 0.5 * (lower + upper);
-  *x = focus.cx + rho * ex;
-  *y = focus.cy + rho * ey;
-  return true;
+  std::vector<Member<double>> members(signal.heard.size());
+  const double eps_len = problem_.speed_per_unit * problem_.eps;
+  const int count = make_bands(signal, boxes, eps_len, bands.data());
+  make_members(signal, boxes, eps_len, members.data());
+  return feasible_point(bands.data(), count, members.data(), t, rho_max_of(signal, boxes, problem_.extent), x, y);
 }
 
 }  // namespace tdoa::search

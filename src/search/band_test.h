@@ -2,6 +2,8 @@
 // double precision, and the certificate that must confirm every "empty" before a box is pruned.
 #pragma once
 
+#include "search/band_kernel.h"
+
 #include <tdoa/instance.h>
 
 #include <vector>
@@ -33,7 +35,7 @@ struct SignalData {
 };
 
 enum class Verdict {
-  kFeasible,  // a direction from the focus was found along which every band admits a source
+  kFeasible,  // a source position was found for which an emission time fits every receiver
   kEmpty,     // in double precision no direction admits one (still to be certified)
   kUnknown,   // neither could be shown within the cone depth limit: keep the box
 };
@@ -52,8 +54,9 @@ class BandTester {
   // only if emptiness is certain.
   bool certify_last_empty(const SignalData& signal, const std::vector<ReceiverBox>& boxes) const;
 
-  // A source position along direction `t` (from the focus) that satisfies every band, if any:
-  // the middle of the feasible stretch of the ray. Used to build representatives.
+  // A source position along direction `t` (from the focus) for which an emission time fits every
+  // receiver within its tolerance (c eps + box radius), if the test finds one. Used to build
+  // representatives.
   bool source_along(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double t,
                     double* x, double* y) const;
 
@@ -67,6 +70,8 @@ class BandTester {
   };
   const BandProblem& problem_;
   std::vector<Cone> stack_;
+  std::vector<kernel::Band<double>> bands_;
+  std::vector<kernel::Member<double>> members_;
   std::vector<Cone> empty_leaves_;
   long long cones_ = 0;
 };

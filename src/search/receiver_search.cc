@@ -463,6 +463,12 @@ SearchResult search_receivers(const Instance& instance, const SearchOptions& opt
                         " more unknowns than heard entries, so solutions form a continuum";
     }
   }
+  int unverified = 0;
+  for (const SearchCluster& cluster : result.clusters) unverified += cluster.representative.verified ? 0 : 1;
+  if (unverified > 0) {
+    result.message += "; " + std::to_string(unverified) + " representative(s) not verified at eps (a smaller "
+                      "width may exclude them)";
+  }
   result.seconds = std::chrono::duration<double>(Clock::now() - search.start_).count();
   return result;
 }

@@ -98,5 +98,18 @@ expect 0 "wrote" -- "$tdoa" simulate -n 5 -o "$work/five"
 expect 0 "wrote" -- "$tdoa" simulate -n 4 -o "$work/four"
 expect 3 "five.truth.json: at /receivers: has 5 receivers but the instance has 4" -- "$tdoa" verify "$work/four.csv" "$work/five.truth.json"
 
+# The certified search on the bundled example: unique, verified, and it matches the truth.
+expect 0 "^UNIQUE: one cluster" -- "$tdoa" solve "$data/unit-disc.csv" --width 1e-3 -q -o "$work/solved.json"
+expect 0 "^PASS" -- "$tdoa" verify "$data/unit-disc.csv" "$work/solved.json"
+expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/solved.json" "$data/unit-disc.truth.json" --max-error 1e-6
+expect 5 "^INCOMPLETE: stopped by a limit" -- "$tdoa" solve "$data/unit-disc.csv" --max-nodes 500 -q -o "$work/partial.json"
+expect 0 '"status": "INCOMPLETE"' -- cat "$work/partial.json"
+expect 0 "wrote" -- "$tdoa" simulate -m 12 --seed 5 -o "$work/twelve"
+awk -F, 'BEGIN { OFS = "," } $1 == "s4" { $3 = $3 + 0.5 } { print }' "$work/twelve.csv" >"$work/broken.csv"
+expect 4 "^INFEASIBLE: proven" -- "$tdoa" solve "$work/broken.csv" --eps 1e-3 --width 1e-2 -q -o "$work/none.json"
+expect 0 '"solutions": \[\]' -- cat "$work/none.json"
+expect 2 "works in the plane" -- "$tdoa" solve "$data/room.csv" -q
+expect 2 "eps takes a number" -- "$tdoa" solve "$data/unit-disc.csv" --eps fast -q
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -1,0 +1,303 @@
+// The receiver search: the band test against brute force, soundness (the truth is always
+// enclosed), statuses, and determinism across strategies and thread counts.
+#include "search/band_test.h"
+#include "test_support.h"
+
+#include <tdoa/configuration.h>
+#include <tdoa/search.h>
+#include <tdoa/instance_io.h>
+#include <tdoa/simulate.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+
+namespace tdoa {
+namespace {
+
+using search::BandProblem;
+using search::BandTester;
+using search::ReceiverBox;
+using search::SignalData;
+using search::Verdict;
+
+ReceiverBox point_box(double x, double y, double radius = 0) {
+  ReceiverBox box;
+  box.x_lo = x - radius / std::sqrt(2.0), box.x_hi = x + radius / std::sqrt(2.0);
+  box.y_lo = y - radius / std::sqrt(2.0), box.y_hi = y + radius / std::sqrt(2.0);
+  box.cx = x, box.cy = y;
+  box.radius = search::certified_radius(box.x_lo, box.x_hi, box.y_lo, box.y_hi, x, y);
+  return box;
+}
+
+SignalData signal_of(const std::vector<double>& times) {
+  SignalData signal;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    signal.heard.push_back(static_cast<int>(i));
+    signal.time.push_back(times[i]);
+    signal.range.push_back(times[i]);  // speed 1
+  }
+  return signal;
+}
+
+// Brute force: is there a source on a fine polar grid around receiver 1 whose implied emission
+// times spread by at most 2 * slack? (The band test relaxes to differences with receiver 1 at
+// +-2 eps plus the radii, so it must never call such a signal empty.)
+bool brute_force_feasible(const std::vector<ReceiverBox>& boxes, const SignalData& signal, double extent,
+                          double slack) {
+  for (int a = 0; a < 720; ++a) {
+    const double angle = a * M_PI / 360;
+    for (int r = 0; r <= 400; ++r) {
+      const double rho = extent * r / 400.0;
+      const double sx = rho * std::cos(angle), sy = rho * std::sin(angle);
+      double lo = 1e300, hi = -1e300;
+      for (std::size_t k = 0; k < signal.heard.size(); ++k) {
+        const ReceiverBox& b = boxes[static_cast<std::size_t>(signal.heard[k])];
+        const double u = signal.range[k] - std::hypot(b.cx - sx, b.cy - sy);
+        lo = std::min(lo, u), hi = std::max(hi, u);
+      }
+      if (hi - lo <= 2 * slack) return true;
+    }
+  }
+  return false;
+}
+
+TEST(BandTest, NeverPrunesWhatBruteForceExplains) {
+  std::mt19937 engine(7);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  BandProblem problem;
+  problem.eps = 1e-3;
+  problem.extent = 3;
+  BandTester tester(problem);
+  int empty = 0, feasible = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<ReceiverBox> boxes = {point_box(0, 0)};
+    for (int i = 1; i < 4; ++i) boxes.push_back(point_box(unit(engine), unit(engine), 0.02 * std::abs(unit(engine))));
+    // Times from a source somewhere, then perturbed: some signals stay explainable, some not.
+    const double sx = unit(engine), sy = unit(engine);
+    std::vector<double> times;
+    for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy) + 0.05 * unit(engine) * (trial % 2));
+    const SignalData signal = signal_of(times);
+    double witness = 0.5;
+    const Verdict verdict = tester.test(signal, boxes, &witness);
+    if (verdict == Verdict::kEmpty && tester.certify_last_empty(signal, boxes)) {
+      ++empty;
+      EXPECT_FALSE(brute_force_feasible(boxes, signal, problem.extent, problem.eps)) << "trial " << trial;
+    } else if (verdict == Verdict::kFeasible) {
+      ++feasible;
+      double x, y;
+      ASSERT_TRUE(tester.source_along(signal, boxes, witness, &x, &y));
+      // The witness satisfies every band of the relaxation.
+      for (std::size_t k = 1; k < boxes.size(); ++k) {
+        const double f = std::hypot(boxes[k].cx - x, boxes[k].cy - y) - std::hypot(x, y);
+        const double tolerance = 2 * problem.eps + boxes[k].radius;
+        EXPECT_LE(std::abs(f - (times[k] - times[0])), tolerance * (1 + 1e-9) + 1e-12) << "trial " << trial;
+      }
+    }
+  }
+  EXPECT_GT(empty, 20);     // both outcomes occur
+  EXPECT_GT(feasible, 100);
+}
+
+TEST(BandTest, DegenerateCases) {
+  BandProblem problem;
+  problem.eps = 1e-3;
+  problem.extent = 10;
+  BandTester tester(problem);
+  const std::vector<ReceiverBox> coincident = {point_box(0, 0), point_box(0, 0), point_box(1, 0)};
+  double witness = 0.5;
+  // Coincident receivers: the difference must be within the tolerance 2 eps.
+  EXPECT_NE(tester.test(signal_of({1.0, 1.0015, 1.5}), coincident, &witness), Verdict::kEmpty);
+  witness = 0.5;
+  ASSERT_EQ(tester.test(signal_of({1.0, 1.01, 1.5}), coincident, &witness), Verdict::kEmpty);
+  EXPECT_TRUE(tester.certify_last_empty(signal_of({1.0, 1.01, 1.5}), coincident));
+
+  const std::vector<ReceiverBox> pair = {point_box(0, 0), point_box(1, 0), point_box(0, 1)};
+  // |dt| > |M_k - M_1| + tolerance: impossible.
+  witness = 0.5;
+  ASSERT_EQ(tester.test(signal_of({0, 1.01, 0.5}), pair, &witness), Verdict::kEmpty);
+  EXPECT_TRUE(tester.certify_last_empty(signal_of({0, 1.01, 0.5}), pair));
+  // A difference exactly |M_k - M_1| (source on the ray beyond M_1): possible, a straight-line band.
+  witness = 0.5;
+  EXPECT_NE(tester.test(signal_of({0.5, 1.5, 0.5 + std::sqrt(1.25) - 0.5}), pair, &witness), Verdict::kEmpty);
+  // The same with the bound exactly at the tolerance edge.
+  witness = 0.5;
+  EXPECT_NE(tester.test(signal_of({0.5, 1.5 + 2e-3, std::sqrt(1.25)}), pair, &witness), Verdict::kEmpty);
+  // Bands clipped to the extent: a source that would have to be far away is excluded.
+  BandProblem near = problem;
+  near.extent = 0.2;
+  BandTester clipped(near);
+  witness = 0.5;
+  // Source at (-5, 0): times 5, 6, sqrt(26).
+  EXPECT_NE(tester.test(signal_of({5, 6, std::sqrt(26.0)}), pair, &witness), Verdict::kEmpty);
+  witness = 0.5;
+  ASSERT_EQ(clipped.test(signal_of({5, 6, std::sqrt(26.0)}), pair, &witness), Verdict::kEmpty);
+  EXPECT_TRUE(clipped.certify_last_empty(signal_of({5, 6, std::sqrt(26.0)}), pair));
+}
+
+// The truth, in the gauge frame, as search coordinates (x2, x3, y3, x4, y4, ...).
+Eigen::VectorXd truth_coordinates(const Configuration& truth) {
+  const Configuration g = to_gauge_frame(truth);
+  const int n = g.num_receivers();
+  Eigen::VectorXd x(2 * n - 3);
+  x(0) = g.receivers(0, 1);
+  for (int i = 2; i < n; ++i) x(2 * i - 3) = g.receivers(0, i), x(2 * i - 2) = g.receivers(1, i);
+  return x;
+}
+
+bool encloses(const std::vector<Box>& boxes, const Eigen::VectorXd& x) {
+  for (const Box& box : boxes) {
+    if (((box.lower.array() - 1e-12) <= x.array()).all() && (x.array() <= (box.upper.array() + 1e-12)).all()) return true;
+  }
+  return false;
+}
+
+int env_int(const char* name, int fallback) {
+  const char* value = std::getenv(name);
+  return value ? std::atoi(value) : fallback;
+}
+
+// What a search leaves (solution boxes, and for a stopped search the open cells) must hold the
+// truth. A stopped search is a fair check too: its open cells are part of its claim.
+bool encloses(const SearchResult& result, const Eigen::VectorXd& x) {
+  return encloses(result.boxes, x) || encloses(result.open, x);
+}
+
+// Soundness: the true configuration lies in a reported box, exact and jittered, n = 4 and 5.
+// TDOA_SOUNDNESS_INSTANCES scales the number of instances (default 16, CI-sized) and
+// TDOA_SOUNDNESS_SECONDS the time each search may take (default 5).
+TEST(ReceiverSearch, AlwaysEnclosesTheTruth) {
+  const int count = env_int("TDOA_SOUNDNESS_INSTANCES", 16);
+  int finished = 0;
+  for (int k = 0; k < count; ++k) {
+    SimulationOptions options;
+    options.receivers = 4 + (k % 8 == 7 ? 1 : 0);
+    options.signals = options.receivers == 4 ? 10 + 5 * (k % 5) : 12;
+    options.seed = 1000 + static_cast<std::uint64_t>(k);
+    const bool jitter = k % 2 == 1;
+    if (jitter) options.uniform_noise = 5e-4;
+    const Simulation s = simulate(options);
+    SearchOptions search;
+    search.eps = jitter ? 1e-3 : 1e-9;
+    search.width = jitter ? 4e-3 : 1e-3;
+    search.keep_boxes = true;
+    search.max_seconds = env_int("TDOA_SOUNDNESS_SECONDS", 5);
+    const SearchResult result = search_receivers(s.instance, search);
+    finished += result.status != SearchStatus::kIncomplete ? 1 : 0;
+    EXPECT_TRUE(encloses(result, truth_coordinates(s.truth))) << "instance " << k << " seed " << options.seed;
+  }
+  EXPECT_GE(finished, count / 2);  // most searches finish; the check must not be vacuous
+}
+
+TEST(ReceiverSearch, IllConditionedReceiversStillEnclosed) {
+  SimulationOptions options;
+  options.signals = 20;
+  options.seed = 3;
+  Simulation s = simulate(options);
+  // Move receiver 4 within 0.02 of receiver 2 and recompute the times.
+  s.truth.receivers.col(3) = s.truth.receivers.col(1) + Eigen::Vector2d(0.012, -0.01);
+  for (int j = 0; j < s.instance.num_signals(); ++j) {
+    for (int i = 0; i < s.instance.num_receivers(); ++i) {
+      s.instance.times(i, j) = s.truth.emission_times(j) + (s.truth.receivers.col(i) - s.truth.sources.col(j)).norm();
+    }
+  }
+  SearchOptions search;
+  search.eps = 1e-9;
+  search.width = 2e-3;
+  search.keep_boxes = true;
+  search.max_seconds = 5;
+  const SearchResult result = search_receivers(s.instance, search);
+  EXPECT_TRUE(encloses(result, truth_coordinates(s.truth)));
+}
+
+TEST(ReceiverSearch, UniqueAndVerifiedOnTheBundledExample) {
+  const Instance instance = read_instance(std::string(TDOA_DATA_DIR) + "/unit-disc.csv");
+  SearchOptions options;
+  options.width = 1e-3;
+  const SearchResult result = search_receivers(instance, options);
+  ASSERT_EQ(result.status, SearchStatus::kUnique) << result.brief_report();
+  EXPECT_TRUE(result.clusters[0].representative.verified);
+  EXPECT_LE(result.clusters[0].representative.max_residual, 1e-9);
+}
+
+TEST(ReceiverSearch, UnderDeterminedIsNeverUnique) {
+  SimulationOptions options;
+  options.signals = 4;
+  options.seed = 11;
+  const Simulation s = simulate(options);
+  SearchOptions search;
+  search.eps = 1e-9;
+  search.width = 0.02;
+  search.max_seconds = 30;
+  const SearchResult result = search_receivers(s.instance, search);
+  EXPECT_EQ(result.degrees_of_freedom, 1);
+  EXPECT_NE(result.status, SearchStatus::kUnique) << result.brief_report();
+}
+
+TEST(ReceiverSearch, UnexplainableDataAreInfeasible) {
+  SimulationOptions options;
+  options.signals = 12;
+  options.seed = 5;
+  Simulation s = simulate(options);
+  // Signal 3 now claims receiver 2 heard it 0.5 later than geometry allows together with the rest.
+  s.instance.times(1, 3) += 0.5;
+  SearchOptions search;
+  search.eps = 1e-3;
+  search.width = 1e-2;
+  search.max_seconds = 60;
+  const SearchResult result = search_receivers(s.instance, search);
+  EXPECT_EQ(result.status, SearchStatus::kInfeasible) << result.brief_report();
+  EXPECT_TRUE(result.clusters.empty());
+}
+
+TEST(ReceiverSearch, SameResultForEveryThreadCount) {
+  SimulationOptions options;
+  options.signals = 15;
+  options.seed = 8;
+  options.uniform_noise = 2e-4;
+  const Simulation s = simulate(options);
+  SearchOptions search;
+  search.eps = 5e-4;
+  search.width = 2e-3;
+  search.keep_boxes = true;
+  search.threads = 1;
+  const SearchResult one = search_receivers(s.instance, search);
+  search.threads = 2;
+  const SearchResult two = search_receivers(s.instance, search);
+  search.threads = 3;
+  const SearchResult three = search_receivers(s.instance, search);
+  EXPECT_EQ(one.status, two.status);
+  EXPECT_EQ(one.nodes, two.nodes);
+  EXPECT_EQ(one.nodes, three.nodes);
+  ASSERT_EQ(one.boxes.size(), two.boxes.size());
+  ASSERT_EQ(one.boxes.size(), three.boxes.size());
+  for (std::size_t k = 0; k < one.boxes.size(); ++k) {
+    EXPECT_EQ(one.boxes[k].lower, two.boxes[k].lower);
+    EXPECT_EQ(one.boxes[k].upper, three.boxes[k].upper);
+  }
+  ASSERT_EQ(one.clusters.size(), two.clusters.size());
+  EXPECT_EQ(one.clusters[0].hull.lower, two.clusters[0].hull.lower);
+}
+
+TEST(ReceiverSearch, NodeLimitGivesIncompleteWithOpenCells) {
+  const Instance instance = read_instance(std::string(TDOA_DATA_DIR) + "/unit-disc.csv");
+  SearchOptions options;
+  options.width = 1e-3;
+  options.max_nodes = 2000;
+  const SearchResult result = search_receivers(instance, options);
+  EXPECT_EQ(result.status, SearchStatus::kIncomplete);
+  EXPECT_FALSE(result.open.empty());
+  std::atomic<bool> cancel{true};
+  options.max_nodes = 0;
+  options.cancel = &cancel;
+  EXPECT_EQ(search_receivers(instance, options).status, SearchStatus::kIncomplete);
+}
+
+TEST(ReceiverSearch, ValidatesOptions) {
+  const Instance instance = read_instance(std::string(TDOA_DATA_DIR) + "/room.csv");  // 3-D
+  EXPECT_NE(SearchOptions{}.validate(instance).find("plane"), std::string::npos);
+  EXPECT_THROW(search_receivers(instance, {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tdoa
