@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # README command (a): install what is needed, build (Release) and run the main job on a bundled
-# example. Until the search exists the main job is a round trip: check a bundled instance, verify
-# its truth, then simulate a fresh instance and verify that.
+# example: the certified search on data/unit-disc.csv (Schindelhauer & Wendeberg's setup), then
+# an independent check of its result and a comparison with the ground truth.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -9,18 +9,15 @@ cd "$(dirname "$0")/.."
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DTDOA_BUILD_TESTS=OFF >/dev/null
 cmake --build build/release -j2
 tdoa=build/release/apps/tdoa
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
 
 echo
-echo "== tdoa check data/room.csv"
-"$tdoa" check data/room.csv
+echo "== tdoa solve data/unit-disc.csv --width 1e-3 -o result.json"
+"$tdoa" solve data/unit-disc.csv --width 1e-3 -o "$out/result.json"
 echo
-echo "== tdoa verify data/room.csv data/room.truth.json"
-"$tdoa" verify data/room.csv data/room.truth.json
+echo "== tdoa verify data/unit-disc.csv result.json"
+"$tdoa" verify data/unit-disc.csv "$out/result.json"
 echo
-out=$(mktemp -d)
-echo "== tdoa simulate --setup unit-disc -n 4 -m 20 --uniform-noise 5e-4 -o $out/disc"
-"$tdoa" simulate --setup unit-disc -n 4 -m 20 --uniform-noise 5e-4 -o "$out/disc"
-echo
-echo "== tdoa verify $out/disc.csv $out/disc.truth.json"
-"$tdoa" verify "$out/disc.csv" "$out/disc.truth.json"
-rm -rf "$out"
+echo "== tdoa compare result.json data/unit-disc.truth.json"
+"$tdoa" compare "$out/result.json" data/unit-disc.truth.json

@@ -86,7 +86,6 @@ Run add_solve_command(CLI::App& app) {
     const Instance instance = read_instance(a->instance);
     SearchOptions options;
     if (!a->eps.empty()) {
-      std::string reason;
       char* end = nullptr;
       const double eps = std::strtod(a->eps.c_str(), &end);
       if (end == a->eps.c_str() || *end != '\0' || !(eps >= 0)) throw UsageError("--eps takes a number >= 0");

@@ -7,7 +7,9 @@
 #include <tdoa/instance.h>
 #include <tdoa/instance_io.h>
 #include <tdoa/result.h>
+#include <tdoa/refine.h>
 #include <tdoa/result_io.h>
+#include <tdoa/search.h>
 #include <tdoa/simulate.h>
 #include <tdoa/verify.h>
 #include <tdoa/version.h>
