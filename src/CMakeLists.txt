@@ -19,6 +19,7 @@ add_library(tdoa
   search/clusters.cc
   search/receiver_search.cc
   search/search_report.cc
+  search/best_fit.cc
 )
 # Interval arithmetic switches the rounding mode: the compiler must not fold across it.
 set_source_files_properties(search/band_certificate.cc PROPERTIES COMPILE_OPTIONS "-frounding-math")

@@ -3,7 +3,9 @@
 #include "search/band_test.h"
 #include "test_support.h"
 
+#include <tdoa/best_fit.h>
 #include <tdoa/configuration.h>
+#include <tdoa/verify.h>
 #include <tdoa/search.h>
 #include <tdoa/instance_io.h>
 #include <tdoa/simulate.h>
@@ -20,6 +22,10 @@ using search::BandTester;
 using search::ReceiverBox;
 using search::SignalData;
 using search::Verdict;
+
+bool verified_explains(const Instance& instance, const Configuration& configuration, double eps) {
+  return verify_configuration(instance, configuration, eps).pass;
+}
 
 ReceiverBox point_box(double x, double y, double radius = 0) {
   ReceiverBox box;
@@ -297,6 +303,39 @@ TEST(ReceiverSearch, ValidatesOptions) {
   const Instance instance = read_instance(std::string(TDOA_DATA_DIR) + "/room.csv");  // 3-D
   EXPECT_NE(SearchOptions{}.validate(instance).find("plane"), std::string::npos);
   EXPECT_THROW(search_receivers(instance, {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tdoa
+
+namespace tdoa {
+namespace {
+
+// eps auto: whatever it reports is backed. On exact data the way up ends at once with a
+// representative verified at rounding level; the way down must not claim more than it proved.
+TEST(BestFit, ReportsOnlyWhatItProved) {
+  SimulationOptions options;
+  options.signals = 20;
+  options.seed = 1;  // data/unit-disc.csv: a quick search
+  const Simulation s = simulate(options);
+  BestFitOptions fit_options;
+  fit_options.search.max_seconds = 5;
+  fit_options.max_searches = 4;
+  const BestFitResult fit = fit_eps(s.instance, fit_options);
+  ASSERT_GT(fit.eps_hi, 0) << fit.message;
+  EXPECT_LE(fit.eps_hi, 1e-12);
+  bool verified = false;
+  for (const SearchCluster& cluster : fit.at_hi.clusters) {
+    verified = verified || (cluster.representative.verified &&
+                            verified_explains(s.instance, cluster.representative.configuration, fit.eps_hi));
+  }
+  EXPECT_TRUE(verified);
+  if (fit.bracketed) {
+    EXPECT_LT(fit.eps_lo, fit.eps_hi);
+  } else {
+    EXPECT_FALSE(fit.message.empty());
+  }
+  EXPECT_LE(fit.searches, 4);
 }
 
 }  // namespace

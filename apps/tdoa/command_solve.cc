@@ -2,6 +2,7 @@
 #include "commands.h"
 #include "report.h"
 
+#include <tdoa/best_fit.h>
 #include <tdoa/errors.h>
 #include <tdoa/instance_io.h>
 #include <tdoa/result_io.h>
@@ -69,7 +70,9 @@ Run add_solve_command(CLI::App& app) {
       "solve", "Certified search for every receiver configuration that explains the data (plane, TDOA)");
   auto a = std::make_shared<SolveArguments>();
   command->add_option("instance", a->instance, "Instance file")->required();
-  command->add_option("--eps", a->eps, "Timing tolerance in the instance's time unit (default: the instance's)");
+  command->add_option("--eps", a->eps,
+                      "Timing tolerance in the instance's time unit (default: the instance's), or 'auto': "
+                      "the smallest eps that explains the data, bracketed by certified searches");
   command->add_option("--extent", a->extent, "Radius around receiver 1 holding everything (default: the instance's)");
   command->add_option("--width", a->width, "Target box radius (default: c*eps, at least 1e-4 x extent)");
   command->add_option("--threads", a->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
@@ -85,7 +88,8 @@ Run add_solve_command(CLI::App& app) {
   return [a] {
     const Instance instance = read_instance(a->instance);
     SearchOptions options;
-    if (!a->eps.empty()) {
+    const bool auto_eps = a->eps == "auto";
+    if (!a->eps.empty() && !auto_eps) {
       char* end = nullptr;
       const double eps = std::strtod(a->eps.c_str(), &end);
       if (end == a->eps.c_str() || *end != '\0' || !(eps >= 0)) throw UsageError("--eps takes a number >= 0");
@@ -108,21 +112,43 @@ Run add_solve_command(CLI::App& app) {
         std::fflush(stderr);
       };
     }
+    if (auto_eps && !options.eps && !instance.eps) options.eps = 0;  // fit_eps chooses its own start
     if (const std::string error = options.validate(instance); !error.empty()) throw UsageError(error);
 
     std::signal(SIGINT, on_interrupt);
-    const SearchResult result = search_receivers(instance, options);
+    SearchResult result;
+    BestFitResult fit;
+    if (auto_eps) {
+      BestFitOptions fit_options;
+      fit_options.search = options;
+      fit = fit_eps(instance, fit_options);
+      result = fit.at_hi;
+    } else {
+      result = search_receivers(instance, options);
+    }
     std::signal(SIGINT, SIG_DFL);
     if (options.progress) std::fprintf(stderr, "\n");
     if (interrupted.load()) std::cout << "interrupted (Ctrl-C)\n";
 
     std::cout << "solve " << a->instance << " (" << instance.num_receivers() << " receivers, "
               << instance.num_signals() << " signals)\n";
+    if (auto_eps) {
+      const std::string unit = to_string(instance.time_unit);
+      std::cout << "eps auto: " << (fit.bracketed ? "" : "NOT bracketed: ") << fit.message << " after "
+                << fit.searches << " searches\n"
+                << "  proven infeasible at eps " << exact(fit.eps_lo) << " " << unit << "\n"
+                << "  verified feasible at eps " << exact(fit.eps_hi) << " " << unit << "\n";
+      if (fit.eps_hi == 0) {
+        std::cout << "no verified solution\n";
+        return static_cast<int>(ExitCode::kIncomplete);
+      }
+    }
     print_summary(instance, result);
     if (!a->out.empty()) {
       write_result(result.to_result(instance), a->out);
       std::cout << "wrote " << a->out << "\n";
     }
+    if (auto_eps && !fit.bracketed) return static_cast<int>(ExitCode::kIncomplete);
     switch (result.status) {
       case SearchStatus::kInfeasible: return static_cast<int>(ExitCode::kNoSolution);
       case SearchStatus::kIncomplete: return static_cast<int>(ExitCode::kIncomplete);

@@ -1,6 +1,7 @@
 // The whole public API of tdoa.
 #pragma once
 
+#include <tdoa/best_fit.h>
 #include <tdoa/compare.h>
 #include <tdoa/configuration.h>
 #include <tdoa/errors.h>

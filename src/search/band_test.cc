@@ -48,7 +48,7 @@ double rho_max_of(const SignalData& signal, const std::vector<ReceiverBox>& boxe
   // Sources lie within `extent` of receiver 1 (the origin), so |S - F| <= extent + |F|.
   const ReceiverBox& focus = boxes[static_cast<std::size_t>(signal.heard[0])];
   if (signal.heard[0] == 0) return extent;
-  return extent + std::hypot(focus.cx, focus.cy) + focus.radius;
+  return extent + std::sqrt(focus.cx * focus.cx + focus.cy * focus.cy) + focus.radius;
 }
 
 // A source along direction t that satisfies the exact condition for every receiver: among a few
@@ -57,7 +57,7 @@ bool feasible_point(const Band<double>* bands, int count, const Member<double>* 
                     double rho_max, double* sx, double* sy) {
   double px, py;
   kernel::square_point(t, &px, &py);
-  const double norm = std::hypot(px, py);
+  const double norm = std::sqrt(px * px + py * py);
   const double ex = px / norm, ey = py / norm;
   double lower = 0, upper = rho_max;
   for (int k = 0; k < count; ++k) {
@@ -71,7 +71,8 @@ bool feasible_point(const Band<double>* bands, int count, const Member<double>* 
     const double x = members[0].cx + rho * ex, y = members[0].cy + rho * ey;
     double latest = -kernel::kInfinity, earliest = kernel::kInfinity;
     for (int i = 0; i <= count; ++i) {
-      const double distance = std::hypot(members[i].cx - x, members[i].cy - y);
+      const double dx = members[i].cx - x, dy = members[i].cy - y;
+      const double distance = std::sqrt(dx * dx + dy * dy);
       latest = std::max(latest, members[i].d - members[i].tau - distance);
       earliest = std::min(earliest, members[i].d + members[i].tau - distance);
     }

@@ -105,7 +105,8 @@ class Search {
       }
       b.cx = 0.5 * (b.x_lo + b.x_hi);
       b.cy = 0.5 * (b.y_lo + b.y_hi);
-      b.radius = std::hypot(b.x_hi - b.cx, b.y_hi - b.cy) * (1 + 1e-15);
+      const double hx = b.x_hi - b.cx, hy = b.y_hi - b.cy;
+      b.radius = std::sqrt(hx * hx + hy * hy) * (1 + 1e-15);  // the certificate recomputes it rigorously
     }
   }
 

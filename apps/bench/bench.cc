@@ -1,0 +1,261 @@
+// tdoa-bench: the measurements behind docs/bench/. Not a test: numbers, not verdicts.
+//   tdoa-bench protocol   Schindelhauer & Wendeberg's protocol (4 receivers, m signals in the unit
+//                         disc), exact and jittered, default and paper strategies, one CSV row
+//                         per search, a summary with per-instance time ratios.
+//   tdoa-bench precision  time and nodes against the target width for one instance (their Fig. 4).
+//   tdoa-bench band       nanoseconds per signal of the band test beside the one-point floor.
+#include "search/band_test.h"
+
+#include <tdoa/configuration.h>
+#include <tdoa/search.h>
+#include <tdoa/simulate.h>
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <random>
+#include <sstream>
+
+namespace {
+
+using tdoa::Box;
+using tdoa::SearchOptions;
+using tdoa::SearchResult;
+
+Eigen::VectorXd gauge_coordinates(const tdoa::Configuration& truth) {
+  const tdoa::Configuration g = tdoa::to_gauge_frame(truth);
+  const int n = g.num_receivers();
+  Eigen::VectorXd x(2 * n - 3);
+  x(0) = g.receivers(0, 1);
+  for (int i = 2; i < n; ++i) x(2 * i - 3) = g.receivers(0, i), x(2 * i - 2) = g.receivers(1, i);
+  return x;
+}
+
+bool inside_any(const std::vector<Box>& boxes, const Eigen::VectorXd& x) {
+  for (const Box& b : boxes) {
+    if (((b.lower.array() - 1e-12) <= x.array()).all() && (x.array() <= (b.upper.array() + 1e-12)).all()) return true;
+  }
+  return false;
+}
+
+double min_receiver_distance(const tdoa::Configuration& c) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < c.num_receivers(); ++a) {
+    for (int b = a + 1; b < c.num_receivers(); ++b) best = std::min(best, (c.receivers.col(a) - c.receivers.col(b)).norm());
+  }
+  return best;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+}
+
+struct ProtocolArgs {
+  int runs = 100;
+  std::vector<int> signals = {5, 10, 15, 20, 25, 30, 35, 40, 45, 50};
+  std::vector<std::string> noises = {"exact", "jitter"};
+  std::vector<std::string> strategies = {"default", "paper"};
+  double max_seconds = 60;
+  int threads = 0;
+  std::string csv = "bench_protocol.csv";
+};
+
+int run_protocol(const ProtocolArgs& a) {
+  std::ofstream csv(a.csv);
+  csv << "noise,m,run,seed,strategy,status,nodes,max_open,seconds,enclosed,min_receiver_distance,clusters,verified\n";
+  // (noise, m, strategy) -> times; (noise, m) -> per-instance paper/default ratios
+  std::map<std::tuple<std::string, int, std::string>, std::vector<double>> times, nodes;
+  std::map<std::tuple<std::string, int, std::string>, int> incomplete, missed;
+  std::map<std::pair<std::string, int>, std::vector<double>> ratios;
+  for (const std::string& noise : a.noises) {
+    for (const int m : a.signals) {
+      for (int run = 0; run < a.runs; ++run) {
+        tdoa::SimulationOptions sim;
+        sim.signals = m;
+        sim.seed = static_cast<std::uint64_t>(m) * 1000 + static_cast<std::uint64_t>(run);
+        if (noise == "jitter") sim.uniform_noise = 5e-4;
+        const tdoa::Simulation s = tdoa::simulate(sim);
+        const Eigen::VectorXd truth = gauge_coordinates(s.truth);
+        std::map<std::string, double> seconds_of;
+        for (const std::string& strategy : a.strategies) {
+          SearchOptions options;
+          options.eps = noise == "jitter" ? 1e-3 : 1e-9;
+          options.width = 1e-3;
+          options.keep_boxes = true;
+          options.max_seconds = a.max_seconds;
+          options.threads = a.threads;
+          options.strategy = strategy == "paper" ? tdoa::SearchStrategy::kPaper : tdoa::SearchStrategy::kDefault;
+          const SearchResult r = tdoa::search_receivers(s.instance, options);
+          const bool enclosed = inside_any(r.boxes, truth) || inside_any(r.open, truth);
+          int verified = 0;
+          for (const auto& c : r.clusters) verified += c.representative.verified ? 1 : 0;
+          csv << noise << ',' << m << ',' << run << ',' << sim.seed << ',' << strategy << ',' << tdoa::to_string(r.status)
+              << ',' << r.nodes << ',' << r.max_open << ',' << r.seconds << ',' << (enclosed ? 1 : 0) << ','
+              << min_receiver_distance(s.truth) << ',' << r.clusters.size() << ',' << verified << '\n';
+          const auto key = std::make_tuple(noise, m, strategy);
+          times[key].push_back(r.seconds);
+          nodes[key].push_back(static_cast<double>(r.nodes));
+          incomplete[key] += r.status == tdoa::SearchStatus::kIncomplete ? 1 : 0;
+          missed[key] += enclosed ? 0 : 1;
+          seconds_of[strategy] = r.seconds;
+        }
+        if (seconds_of.count("paper") && seconds_of.count("default")) {
+          ratios[{noise, m}].push_back(seconds_of["paper"] / seconds_of["default"]);
+        }
+      }
+      std::fprintf(stderr, "done: %s m=%d\n", noise.c_str(), m);
+    }
+  }
+  std::printf("%-7s %4s %-8s %12s %12s %10s %9s %8s %12s\n", "noise", "m", "strategy", "median ms", "median nodes",
+              "max ms", "stopped", "missed", "paper/dflt");
+  for (const auto& [key, t] : times) {
+    const auto& [noise, m, strategy] = key;
+    const double ratio = strategy == "default" && ratios.count({noise, m}) ? median(ratios[{noise, m}]) : std::nan("");
+    std::printf("%-7s %4d %-8s %12.3f %12.0f %10.1f %9d %8d %12.2f\n", noise.c_str(), m, strategy.c_str(),
+                1e3 * median(t), median(nodes[key]), 1e3 * *std::max_element(t.begin(), t.end()), incomplete[key],
+                missed[key], ratio);
+  }
+  std::printf("wrote %s\n", a.csv.c_str());
+  return 0;
+}
+
+int run_precision(int signals, std::uint64_t seed, int threads, const std::string& path) {
+  tdoa::SimulationOptions sim;
+  sim.signals = signals;
+  sim.seed = seed;
+  const tdoa::Simulation s = tdoa::simulate(sim);
+  std::ofstream csv(path);
+  csv << "strategy,depth,width,nodes,seconds,status\n";
+  std::printf("%-8s %6s %10s %10s %10s\n", "strategy", "depth", "width", "nodes", "seconds");
+  for (const std::string strategy : {"default", "paper"}) {
+    for (int depth = 3; depth <= 14; ++depth) {
+      const double width = std::ldexp(1.0, -depth) * std::sqrt(2.0);  // the paper's 2^(1/2 - delta)
+      SearchOptions options;
+      options.eps = 1e-9;
+      options.width = width;
+      options.threads = threads;
+      options.max_seconds = 60;
+      options.strategy = strategy == "paper" ? tdoa::SearchStrategy::kPaper : tdoa::SearchStrategy::kDefault;
+      const SearchResult r = tdoa::search_receivers(s.instance, options);
+      csv << strategy << ',' << depth << ',' << width << ',' << r.nodes << ',' << r.seconds << ','
+          << tdoa::to_string(r.status) << '\n';
+      std::printf("%-8s %6d %10.3g %10lld %10.4f\n", strategy.c_str(), depth, width, static_cast<long long>(r.nodes), r.seconds);
+    }
+  }
+  std::printf("wrote %s\n", path.c_str());
+  return 0;
+}
+
+// The band test on boxes of a given radius around points near a consistent configuration.
+int run_band(int receivers, double radius, int repeats) {
+  using namespace tdoa::search;
+  std::mt19937 engine(1);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  BandProblem problem;
+  problem.eps = 1e-9;
+  problem.extent = 2;
+  std::vector<std::vector<ReceiverBox>> configurations;
+  std::vector<SignalData> signals;
+  for (int k = 0; k < 256; ++k) {
+    std::vector<ReceiverBox> boxes;
+    for (int i = 0; i < receivers; ++i) {
+      ReceiverBox b;
+      b.cx = i == 0 ? 0 : unit(engine), b.cy = i == 0 ? 0 : unit(engine);
+      const double r = i == 0 ? 0 : radius;
+      b.x_lo = b.cx - r, b.x_hi = b.cx + r, b.y_lo = b.cy - r, b.y_hi = b.cy + r;
+      b.radius = r * std::sqrt(2.0);
+      boxes.push_back(b);
+    }
+    const double sx = unit(engine), sy = unit(engine);
+    SignalData signal;
+    for (int i = 0; i < receivers; ++i) {
+      signal.heard.push_back(i);
+      // Truth from box centres offset by up to the radius: feasible, as the search's kept boxes are.
+      const double t = std::hypot(boxes[static_cast<std::size_t>(i)].cx + radius * unit(engine) * 0.5 - sx,
+                                  boxes[static_cast<std::size_t>(i)].cy + radius * unit(engine) * 0.5 - sy);
+      signal.time.push_back(t);
+      signal.range.push_back(t);
+    }
+    configurations.push_back(boxes);
+    signals.push_back(signal);
+  }
+  BandTester tester(problem);
+  std::vector<double> witness(256, 0.5);
+  int feasible = 0;
+  auto start = std::chrono::steady_clock::now();
+  for (int r = 0; r < repeats; ++r) {
+    for (std::size_t k = 0; k < signals.size(); ++k) {
+      feasible += tester.test(signals[k], configurations[k], &witness[k]) == Verdict::kFeasible ? 1 : 0;
+    }
+  }
+  const double test_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count() /
+                         (static_cast<double>(repeats) * 256);
+  // The floor: evaluate the n-1 differences |M_k - S| - |M_1 - S| at one point.
+  double sink = 0;
+  start = std::chrono::steady_clock::now();
+  for (int r = 0; r < repeats; ++r) {
+    for (std::size_t k = 0; k < signals.size(); ++k) {
+      const auto& boxes = configurations[k];
+      const double sx = 0.1 * static_cast<double>(r % 7), sy = 0.2;
+      const double d1 = std::sqrt(sx * sx + sy * sy);
+      for (int i = 1; i < receivers; ++i) {
+        const double dx = boxes[static_cast<std::size_t>(i)].cx - sx, dy = boxes[static_cast<std::size_t>(i)].cy - sy;
+        sink += std::sqrt(dx * dx + dy * dy) - d1 - signals[k].range[static_cast<std::size_t>(i)];
+      }
+    }
+  }
+  const double floor_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count() /
+                          (static_cast<double>(repeats) * 256);
+  std::printf("band test, %d receivers, box radius %g: %.1f ns per signal (%d%% feasible); one-point floor %.1f ns "
+              "(ratio %.1f) [%g]\n",
+              receivers, radius, test_ns, static_cast<int>(100.0 * feasible / (repeats * 256.0)), floor_ns,
+              test_ns / floor_ns, sink > 1e300 ? sink : 0.0);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tdoa-bench: measurements of the certified search (see docs/bench/)"};
+  app.require_subcommand(1);
+  ProtocolArgs p;
+  CLI::App* protocol = app.add_subcommand("protocol", "Schindelhauer & Wendeberg's protocol, both strategies");
+  protocol->add_option("--runs", p.runs, "Instances per m")->capture_default_str();
+  protocol->add_option("--m", p.signals, "Numbers of signals")->delimiter(',');
+  protocol->add_option("--noise", p.noises, "exact and/or jitter")->delimiter(',');
+  protocol->add_option("--strategies", p.strategies, "default and/or paper")->delimiter(',');
+  protocol->add_option("--max-seconds", p.max_seconds, "Limit per search")->capture_default_str();
+  protocol->add_option("--threads", p.threads, "Threads (0: all)");
+  protocol->add_option("--csv", p.csv, "CSV output")->capture_default_str();
+
+  int signals = 20, threads = 0;
+  std::uint64_t seed = 1;
+  std::string precision_csv = "bench_precision.csv";
+  CLI::App* precision = app.add_subcommand("precision", "Time and nodes against the target width");
+  precision->add_option("-m", signals, "Signals")->capture_default_str();
+  precision->add_option("--seed", seed, "Seed")->capture_default_str();
+  precision->add_option("--threads", threads, "Threads (0: all)");
+  precision->add_option("--csv", precision_csv, "CSV output")->capture_default_str();
+
+  int receivers = 4, repeats = 2000;
+  double radius = 1e-3;
+  CLI::App* band = app.add_subcommand("band", "Band test: ns per signal beside the one-point floor");
+  band->add_option("-n", receivers, "Receivers")->capture_default_str();
+  band->add_option("--radius", radius, "Box radius")->capture_default_str();
+  band->add_option("--repeats", repeats, "Repeats of 256 signals")->capture_default_str();
+
+  CLI11_PARSE(app, argc, argv);
+  if (protocol->parsed()) return run_protocol(p);
+  if (precision->parsed()) return run_precision(signals, seed, threads, precision_csv);
+  return run_band(receivers, radius, repeats);
+}
