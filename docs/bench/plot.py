@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Plots of docs/bench/*.csv, as the paper's Figs. 2-4 (python3-matplotlib from Debian).
 
-    python3 docs/bench/plot.py docs/bench
+    /usr/bin/python3 docs/bench/plot.py docs/bench   (Debian's python3 with python3-matplotlib)
 """
 import csv
 import sys
