@@ -143,12 +143,7 @@ TEST(BandTest, DegenerateCases) {
 
 // The truth, in the gauge frame, as search coordinates (x2, x3, y3, x4, y4, ...).
 Eigen::VectorXd truth_coordinates(const Configuration& truth) {
-  const Configuration g = to_gauge_frame(truth);
-  const int n = g.num_receivers();
-  Eigen::VectorXd x(2 * n - 3);
-  x(0) = g.receivers(0, 1);
-  for (int i = 2; i < n; ++i) x(2 * i - 3) = g.receivers(0, i), x(2 * i - 2) = g.receivers(1, i);
-  return x;
+  return search_coordinates(to_gauge_frame(truth).receivers);
 }
 
 bool encloses(const std::vector<Box>& boxes, const Eigen::VectorXd& x) {

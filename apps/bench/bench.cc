@@ -30,12 +30,7 @@ using tdoa::SearchOptions;
 using tdoa::SearchResult;
 
 Eigen::VectorXd gauge_coordinates(const tdoa::Configuration& truth) {
-  const tdoa::Configuration g = tdoa::to_gauge_frame(truth);
-  const int n = g.num_receivers();
-  Eigen::VectorXd x(2 * n - 3);
-  x(0) = g.receivers(0, 1);
-  for (int i = 2; i < n; ++i) x(2 * i - 3) = g.receivers(0, i), x(2 * i - 2) = g.receivers(1, i);
-  return x;
+  return tdoa::search_coordinates(tdoa::to_gauge_frame(truth).receivers);
 }
 
 bool inside_any(const std::vector<Box>& boxes, const Eigen::VectorXd& x) {

@@ -85,6 +85,10 @@ struct SearchResult {
   Result to_result(const Instance& instance) const;  // the result-file form
 };
 
+// The search variables (x2, x3, y3, x4, y4, ...) of planar receivers given in the gauge frame
+// (see to_gauge_frame): the coordinates result boxes are written in.
+Eigen::VectorXd search_coordinates(const Eigen::MatrixXd& receivers);
+
 // Throws std::invalid_argument if options.validate(instance) is not empty.
 SearchResult search_receivers(const Instance& instance, const SearchOptions& options);
 

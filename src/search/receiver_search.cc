@@ -163,21 +163,27 @@ class Search {
     boxes_kept_.fetch_add(1, std::memory_order_relaxed);
   }
 
-  // Default strategy: depth-first, bisecting the widest coordinate.
-  void explore(Cell cell) {
-    ThreadState& state = states_.local();
+  // One node of either strategy: true if the cell is to be split, false if it is settled (pruned,
+  // kept as a solution box, or left open because the search is stopping).
+  bool visit(Cell& cell, ThreadState& state) {
     if (should_stop(state)) {
       state.open.push_back(box_of(cell));
-      return;
+      return false;
     }
     ++state.nodes;
-    if (!examine(cell, state)) return;
+    if (!examine(cell, state)) return false;
     const double w = half_width(cell);
     state.smallest = std::min(state.smallest, w);
     if (w <= width_) {
       keep_leaf(cell, state);
-      return;
+      return false;
     }
+    return true;
+  }
+
+  // Default strategy: depth-first, bisecting the widest coordinate.
+  void explore(Cell cell) {
+    if (!visit(cell, states_.local())) return;
     std::size_t axis = 0;
     for (std::size_t k = 1; k < cell.lo.size(); ++k) {
       if (cell.hi[k] - cell.lo[k] > cell.hi[axis] - cell.lo[axis]) axis = k;
@@ -204,20 +210,8 @@ class Search {
       boxes_kept_.store(static_cast<std::int64_t>(level.size()) + leaves_so_far());
       std::vector<std::vector<Cell>> children(level.size());
       tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t index) {
-        ThreadState& state = states_.local();
         Cell& cell = level[index];
-        if (should_stop(state)) {
-          state.open.push_back(box_of(cell));
-          return;
-        }
-        ++state.nodes;
-        if (!examine(cell, state)) return;
-        const double w = half_width(cell);
-        state.smallest = std::min(state.smallest, w);
-        if (w <= width_) {
-          keep_leaf(cell, state);
-          return;
-        }
+        if (!visit(cell, states_.local())) return;
         const std::size_t d = cell.lo.size();
         for (std::size_t corner = 0; corner < (std::size_t{1} << d); ++corner) {
           Cell child = cell;
@@ -285,16 +279,6 @@ Eigen::MatrixXd receivers_at(const Eigen::VectorXd& x, int n) {
   return receivers;
 }
 
-Eigen::VectorXd coordinates_of(const Eigen::MatrixXd& receivers) {
-  const int n = static_cast<int>(receivers.cols());
-  Eigen::VectorXd x(2 * n - 3);
-  x(0) = receivers(0, 1);
-  for (int i = 2; i < n; ++i) {
-    x(2 * i - 3) = receivers(0, i);
-    x(2 * i - 2) = receivers(1, i);
-  }
-  return x;
-}
 
 int degrees_of_freedom(const Instance& instance) {
   int heard = 0;
@@ -304,6 +288,17 @@ int degrees_of_freedom(const Instance& instance) {
 }
 
 }  // namespace
+
+Eigen::VectorXd search_coordinates(const Eigen::MatrixXd& receivers) {
+  const int n = static_cast<int>(receivers.cols());
+  Eigen::VectorXd x(2 * n - 3);
+  x(0) = receivers(0, 1);
+  for (int i = 2; i < n; ++i) {
+    x(2 * i - 3) = receivers(0, i);
+    x(2 * i - 2) = receivers(1, i);
+  }
+  return x;
+}
 
 const char* to_string(SearchStatus status) {
   switch (status) {
@@ -429,7 +424,7 @@ SearchResult search_receivers(const Instance& instance, const SearchOptions& opt
     // Refinement may only move the representative within (a width around) its own cluster.
     Configuration refined = start;
     refine_configuration(instance, &refined);
-    const Eigen::VectorXd x = coordinates_of(refined.receivers);
+    const Eigen::VectorXd x = search_coordinates(refined.receivers);
     const bool inside = ((x - cluster.hull.lower).array() >= -result.width).all() &&
                         ((cluster.hull.upper - x).array() >= -result.width).all();
     const Configuration& chosen = inside ? refined : start;
