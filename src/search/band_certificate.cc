@@ -81,7 +81,9 @@ bool BandTester::certify_last_empty(const SignalData& signal, const std::vector<
   std::vector<kernel::Member<Interval>> members(signal.heard.size());
   for (std::size_t k = 0; k < signal.heard.size(); ++k) {
     const ReceiverBox& box = boxes[static_cast<std::size_t>(signal.heard[k])];
-    members[k] = {Interval(box.cx), Interval(box.cy), c * Interval(signal.time[k]), eps_len + radius(signal.heard[k])};
+    members[k] = {Interval(box.cx), Interval(box.cy), Interval(box.x_lo), Interval(box.x_hi),
+                  Interval(box.y_lo), Interval(box.y_hi), c * Interval(signal.time[k]), eps_len,
+                  radius(signal.heard[k])};
   }
   std::vector<kernel::Band<Interval>> bands(static_cast<std::size_t>(count));
   for (int k = 0; k < count; ++k) {

@@ -55,28 +55,32 @@ struct Band {
   NT a, b;     // the band: a <= f_k <= b
 };
 
-// Every heard receiver of the signal, for the exact condition: some emission w has
-// |d_i - w - |C_i - S|| <= tau_i for all i, with tau_i = c eps + r_i (the band test above only uses
-// the pairs with the focus, which allows the implied emission times to spread by 4 eps).
+// Every heard receiver of the signal, for the exact condition: some emission w and some receiver
+// position M_i in its box have |d_i - w - |M_i - S|| <= c eps for all i (the bands above only use
+// the pairs with the focus and the boxes' radii, which lets the implied emission times spread by
+// 4 eps and more).
 template <class NT>
 struct Member {
-  NT cx, cy;  // box centre
-  NT d;       // range c * t
-  NT tau;     // c * eps + box radius
+  NT cx, cy;                  // box centre (the focus's is the apex of the cones)
+  NT x_lo, x_hi, y_lo, y_hi;  // the receiver's box
+  NT d;                       // range c * t
+  NT tau;                     // c * eps
+  NT radius;                  // of the box around its centre
 };
 
-// Whether no emission time fits for any source in the box [x_lo, x_hi] x [y_lo, y_hi]: the
-// latest earliest emission max_i (d_i - tau_i - |C_i - S|) exceeds the earliest latest one.
+// Whether no emission time fits for any source in the box [x_lo, x_hi] x [y_lo, y_hi]: with the
+// distances between that box and each receiver's box bounded below and above, the latest
+// earliest emission max_i (d_i - tau - far_i) exceeds the earliest latest one min_i (d_i + tau -
+// near_i).
 template <class Ops, class NT, class Members>
 bool spread_is_empty(const Members& members, int count, double x_lo, double x_hi, double y_lo, double y_hi) {
   double earliest_upper = kInfinity, latest_lower = -kInfinity;
   for (int i = 0; i < count; ++i) {
-    const NT& cx = members[i].cx;
-    const NT& cy = members[i].cy;
-    const NT gx = Ops::max(Ops::max(NT(x_lo) - cx, cx - x_hi), Ops::from(0));
-    const NT gy = Ops::max(Ops::max(NT(y_lo) - cy, cy - y_hi), Ops::from(0));
-    const NT fx = Ops::max(cx - x_lo, NT(x_hi) - cx);
-    const NT fy = Ops::max(cy - y_lo, NT(y_hi) - cy);
+    const auto& m = members[i];
+    const NT gx = Ops::max(Ops::max(NT(x_lo) - m.x_hi, m.x_lo - x_hi), Ops::from(0));
+    const NT gy = Ops::max(Ops::max(NT(y_lo) - m.y_hi, m.y_lo - y_hi), Ops::from(0));
+    const NT fx = Ops::max(m.x_hi - x_lo, NT(x_hi) - m.x_lo);
+    const NT fy = Ops::max(m.y_hi - y_lo, NT(y_hi) - m.y_lo);
     const NT nearest = Ops::sqrt(gx * gx + gy * gy);
     const NT farthest = Ops::sqrt(fx * fx + fy * fy);
     latest_lower = std::max(latest_lower, Ops::lower(members[i].d - members[i].tau - farthest));

@@ -2,6 +2,7 @@
 
 #include "search/band_kernel.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tdoa::search {
@@ -20,7 +21,7 @@ void make_members(const SignalData& signal, const std::vector<ReceiverBox>& boxe
                   Member<double>* members) {
   for (std::size_t k = 0; k < signal.heard.size(); ++k) {
     const ReceiverBox& box = boxes[static_cast<std::size_t>(signal.heard[k])];
-    members[k] = {box.cx, box.cy, signal.range[k], eps_len + box.radius};
+    members[k] = {box.cx, box.cy, box.x_lo, box.x_hi, box.y_lo, box.y_hi, signal.range[k], eps_len, box.radius};
   }
 }
 
@@ -53,8 +54,11 @@ double rho_max_of(const SignalData& signal, const std::vector<ReceiverBox>& boxe
 
 // A source along direction t that satisfies the exact condition for every receiver: among a few
 // points of the stretch of rho that the focus bands allow, the first where an emission time fits.
+// With `central`, distances are taken to the boxes' centres give or take their radii: looser, so
+// that the point found stays central; it seeds representatives. Otherwise to the boxes themselves,
+// the exact condition, which leaves more cells to the cone proofs and so prunes more.
 bool feasible_point(const Band<double>* bands, int count, const Member<double>* members, double t,
-                    double rho_max, double* sx, double* sy) {
+                    double rho_max, double* sx, double* sy, bool central = false) {
   double px, py;
   kernel::square_point(t, &px, &py);
   const double norm = std::sqrt(px * px + py * py);
@@ -71,10 +75,20 @@ bool feasible_point(const Band<double>* bands, int count, const Member<double>* 
     const double x = members[0].cx + rho * ex, y = members[0].cy + rho * ey;
     double latest = -kernel::kInfinity, earliest = kernel::kInfinity;
     for (int i = 0; i <= count; ++i) {
-      const double dx = members[i].cx - x, dy = members[i].cy - y;
-      const double distance = std::sqrt(dx * dx + dy * dy);
-      latest = std::max(latest, members[i].d - members[i].tau - distance);
-      earliest = std::min(earliest, members[i].d + members[i].tau - distance);
+      const Member<double>& r = members[i];
+      double near, far;
+      if (central) {
+        const double dx = r.cx - x, dy = r.cy - y;
+        near = std::sqrt(dx * dx + dy * dy) - r.radius;
+        far = near + 2 * r.radius;
+      } else {
+        const double gx = std::max({r.x_lo - x, x - r.x_hi, 0.0}), gy = std::max({r.y_lo - y, y - r.y_hi, 0.0});
+        const double fx = std::max(r.x_hi - x, x - r.x_lo), fy = std::max(r.y_hi - y, y - r.y_lo);
+        near = std::sqrt(gx * gx + gy * gy);
+        far = std::sqrt(fx * fx + fy * fy);
+      }
+      latest = std::max(latest, r.d - r.tau - far);
+      earliest = std::min(earliest, r.d + r.tau - near);
     }
     if (latest <= earliest) {
       *sx = x, *sy = y;
@@ -129,7 +143,8 @@ bool BandTester::source_along(const SignalData& signal, const std::vector<Receiv
   const double eps_len = problem_.speed_per_unit * problem_.eps;
   const int count = make_bands(signal, boxes, eps_len, bands.data());
   make_members(signal, boxes, eps_len, members.data());
-  return feasible_point(bands.data(), count, members.data(), t, rho_max_of(signal, boxes, problem_.extent), x, y);
+  return feasible_point(bands.data(), count, members.data(), t, rho_max_of(signal, boxes, problem_.extent), x, y,
+                        /*central=*/true);
 }
 
 }  // namespace tdoa::search

@@ -40,7 +40,7 @@ BestFitResult fit_eps(const Instance& instance, const BestFitOptions& options) {
   auto run = [&](double eps) {
     search.eps = eps;
     if (!fixed_width) {
-      search.width = coarse && extent > 0 ? std::max(c * eps, 1e-3 * extent) : std::max(0.5 * c * eps, 1e-12);
+      search.width = coarse && extent > 0 ? std::max(c * eps, 5e-4 * extent) : std::max(0.5 * c * eps, 1e-12);
     }
     ++fit.searches;
     return search_receivers(instance, search);

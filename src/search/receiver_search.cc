@@ -8,6 +8,7 @@
 #include <tdoa/search.h>
 #include <tdoa/verify.h>
 
+#include <Eigen/Dense>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
@@ -280,6 +281,76 @@ Eigen::MatrixXd receivers_at(const Eigen::VectorXd& x, int n) {
 }
 
 
+// How far the emission times implied by a source at (x, y) spread (range units).
+double spread_at(const SignalData& signal, const Eigen::MatrixXd& receivers, double x, double y) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t k = 0; k < signal.heard.size(); ++k) {
+    const double u = signal.range[k] - std::hypot(receivers(0, signal.heard[k]) - x, receivers(1, signal.heard[k]) - y);
+    lo = std::min(lo, u), hi = std::max(hi, u);
+  }
+  return hi - lo;
+}
+
+// Starting sources for a representative: in each of 8 sectors around receiver 1, the point of a
+// polar grid whose implied emission times spread least.
+std::vector<Eigen::Vector2d> sector_starts(const SignalData& signal, const Eigen::MatrixXd& receivers, double extent) {
+  std::vector<Eigen::Vector2d> starts;
+  for (int sector = 0; sector < 8; ++sector) {
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Vector2d point(0, 0);
+    for (int a = 0; a < 16; ++a) {
+      const double angle = 2 * M_PI * (sector * 16 + a) / 128;
+      for (int r = 1; r <= 64; ++r) {
+        const double sx = extent * r / 64 * std::cos(angle), sy = extent * r / 64 * std::sin(angle);
+        const double spread = spread_at(signal, receivers, sx, sy);
+        if (spread < best) best = spread, point = {sx, sy};
+      }
+    }
+    starts.push_back(point);
+  }
+  return starts;
+}
+
+// Least squares for one source and its emission (range units) with the receivers fixed:
+// Gauss-Newton on sum (d_i - w - |M_i - S|)^2 from `source`; returns the final cost.
+double fit_source(const SignalData& signal, const Eigen::MatrixXd& receivers, Eigen::Vector2d* source) {
+  const std::size_t k = signal.heard.size();
+  auto cost_at = [&](const Eigen::Vector2d& s, double* w_out) {
+    double w = 0;
+    for (std::size_t i = 0; i < k; ++i) w += signal.range[i] - (receivers.col(signal.heard[i]) - s).norm();
+    w /= static_cast<double>(k);  // the best emission for this source
+    double cost = 0;
+    for (std::size_t i = 0; i < k; ++i) {
+      const double r = signal.range[i] - w - (receivers.col(signal.heard[i]) - s).norm();
+      cost += r * r;
+    }
+    if (w_out) *w_out = w;
+    return cost;
+  };
+  double cost = cost_at(*source, nullptr);
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    double w = 0;
+    cost_at(*source, &w);
+    Eigen::MatrixXd jacobian(static_cast<Eigen::Index>(k), 3);
+    Eigen::VectorXd residual(static_cast<Eigen::Index>(k));
+    for (std::size_t i = 0; i < k; ++i) {
+      const Eigen::Vector2d diff = *source - receivers.col(signal.heard[i]);
+      const double distance = std::max(diff.norm(), 1e-300);
+      residual(static_cast<Eigen::Index>(i)) = signal.range[i] - w - distance;
+      jacobian.row(static_cast<Eigen::Index>(i)) << -diff.x() / distance, -diff.y() / distance, -1;
+    }
+    const Eigen::Vector3d step = jacobian.colPivHouseholderQr().solve(-residual);
+    bool improved = false;
+    for (double scale = 1; scale > 1e-4 && !improved; scale /= 4) {
+      const Eigen::Vector2d trial = *source + scale * step.head<2>();
+      const double trial_cost = cost_at(trial, nullptr);
+      if (trial_cost < cost) *source = trial, cost = trial_cost, improved = true;
+    }
+    if (!improved) break;
+  }
+  return cost;
+}
+
 int degrees_of_freedom(const Instance& instance) {
   int heard = 0;
   for (int j = 0; j < instance.num_signals(); ++j) heard += instance.num_heard(j);
@@ -409,9 +480,16 @@ SearchResult search_receivers(const Instance& instance, const SearchOptions& opt
     for (int j = 0; j < instance.num_signals(); ++j) {
       const SignalData& signal = search.signals_[static_cast<std::size_t>(j)];
       double witness = 0.5, x = 0, y = 0;
-      scratch.tester.test(signal, scratch.boxes, &witness);
-      if (!scratch.tester.source_along(signal, scratch.boxes, witness, &x, &y)) {
-        scratch.tester.source_along(signal, scratch.boxes, 0.5, &x, &y);
+      const bool found = scratch.tester.test(signal, scratch.boxes, &witness) == Verdict::kFeasible &&
+                         scratch.tester.source_along(signal, scratch.boxes, witness, &x, &y);
+      // Several starts (the band test's point, and the best grid point in each of 8 sectors
+      // around receiver 1), each fitted with the receivers fixed; the best fit seeds the source.
+      std::vector<Eigen::Vector2d> starts = sector_starts(signal, start.receivers, result.extent);
+      if (found) starts.emplace_back(x, y);
+      double best_cost = std::numeric_limits<double>::infinity();
+      for (Eigen::Vector2d s : starts) {
+        const double cost = fit_source(signal, start.receivers, &s);
+        if (cost < best_cost) best_cost = cost, x = s.x(), y = s.y();
       }
       start.sources(0, j) = x;
       start.sources(1, j) = y;
