@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <numbers>
 #include <random>
 
 namespace tdoa {
@@ -52,7 +53,7 @@ SignalData signal_of(const std::vector<double>& times) {
 bool brute_force_feasible(const std::vector<ReceiverBox>& boxes, const SignalData& signal, double extent,
                           double slack) {
   for (int a = 0; a < 720; ++a) {
-    const double angle = a * M_PI / 360;
+    const double angle = a * std::numbers::pi / 360;
     for (int r = 0; r <= 400; ++r) {
       const double rho = extent * r / 400.0;
       const double sx = rho * std::cos(angle), sy = rho * std::sin(angle);

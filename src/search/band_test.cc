@@ -119,7 +119,6 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
   while (!stack_.empty()) {
     const Cone cone = stack_.back();
     stack_.pop_back();
-    ++cones_;
     if (kernel::cone_is_empty<DoubleOps, double>(b, count, m, cone.t0, cone.t1, rho_max)) {
       empty_leaves_.push_back(cone);
       continue;

@@ -60,9 +60,6 @@ class BandTester {
   bool source_along(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double t,
                     double* x, double* y) const;
 
-  // Cones examined by test() since construction (for statistics and benchmarks).
-  long long cones() const { return cones_; }
-
  private:
   struct Cone {
     double t0, t1;
@@ -73,7 +70,6 @@ class BandTester {
   std::vector<kernel::Band<double>> bands_;
   std::vector<kernel::Member<double>> members_;
   std::vector<Cone> empty_leaves_;
-  long long cones_ = 0;
 };
 
 // Certified: true only if receiver box `box` has no point within `extent` of the origin.

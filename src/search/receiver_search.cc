@@ -20,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <numbers>
 #include <stdexcept>
 
 namespace tdoa {
@@ -299,7 +300,7 @@ std::vector<Eigen::Vector2d> sector_starts(const SignalData& signal, const Eigen
     double best = std::numeric_limits<double>::infinity();
     Eigen::Vector2d point(0, 0);
     for (int a = 0; a < 16; ++a) {
-      const double angle = 2 * M_PI * (sector * 16 + a) / 128;
+      const double angle = 2 * std::numbers::pi * (sector * 16 + a) / 128;
       for (int r = 1; r <= 64; ++r) {
         const double sx = extent * r / 64 * std::cos(angle), sy = extent * r / 64 * std::sin(angle);
         const double spread = spread_at(signal, receivers, sx, sy);
