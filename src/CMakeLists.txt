@@ -20,6 +20,14 @@ add_library(tdoa
   search/receiver_search.cc
   search/search_report.cc
   search/best_fit.cc
+  far_field/factorization.cc
+  far_field/metric.cc
+  far_field/direction_fit.cc
+  far_field/problem.cc
+  far_field/cost.cc
+  far_field/refine_common.cc
+  far_field/refine_lm.cc
+  far_field/refine_alternating.cc
 )
 # Interval arithmetic switches the rounding mode: the compiler must not fold across it.
 set_source_files_properties(search/band_certificate.cc PROPERTIES COMPILE_OPTIONS "-frounding-math")
