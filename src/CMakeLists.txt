@@ -28,6 +28,7 @@ add_library(tdoa
   far_field/refine_common.cc
   far_field/refine_lm.cc
   far_field/refine_alternating.cc
+  far_field/calibration.cc
 )
 # Interval arithmetic switches the rounding mode: the compiler must not fold across it.
 set_source_files_properties(search/band_certificate.cc PROPERTIES COMPILE_OPTIONS "-frounding-math")

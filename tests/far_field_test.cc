@@ -68,8 +68,9 @@ double max_direction_angle(const FarFieldSolution& s, const FarFieldData& truth)
   const RigidTransform t = best_rigid_transform(s.positions, truth.positions);
   double worst = 0;
   for (Eigen::Index j = 0; j < s.directions.cols(); ++j) {
-    const double c = (t.rotation * s.directions.col(j)).dot(truth.directions.col(j));
-    worst = std::max(worst, std::acos(std::clamp(c, -1.0, 1.0)));
+    // 2 asin(chord / 2): exact for small angles, where acos loses half the digits.
+    const double chord = (t.rotation * s.directions.col(j) - truth.directions.col(j)).norm();
+    worst = std::max(worst, 2 * std::asin(std::min(1.0, chord / 2)));
   }
   return worst;
 }

@@ -38,21 +38,30 @@ Run add_compare_command(CLI::App& app) {
     }
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < result.solutions.size(); ++k) {
-      const Configuration& estimate = result.solutions[k].configuration;
+      const Solution& solution = result.solutions[k];
+      const Configuration& estimate = solution.configuration;
       const std::string where = "/solutions/" + std::to_string(k);
-      if (estimate.num_receivers() != truth.num_receivers() || estimate.num_sources() != truth.num_sources()) {
+      const auto signals = solution.far_field ? solution.far_field->directions.cols() : estimate.num_sources();
+      const char* what = solution.far_field ? " directions" : " sources";
+      if (estimate.num_receivers() != truth.num_receivers() || signals != truth.num_sources()) {
         throw InputError({a->result, 0, 0, where},
                          "has " + std::to_string(estimate.num_receivers()) + " receivers and " +
-                             std::to_string(estimate.num_sources()) + " sources, the truth " +
-                             std::to_string(truth.num_receivers()) + " and " + std::to_string(truth.num_sources()));
+                             std::to_string(signals) + what + ", the truth " + std::to_string(truth.num_receivers()) +
+                             " and " + std::to_string(truth.num_sources()));
       }
-      const ComparisonReport report = compare_configurations(estimate, truth);
+      const ComparisonReport report = compare_solution(solution, truth);
       best = std::min(best, report.receiver_max);
       std::cout << "  solution " << k + 1 << ": receivers rms " << figure(report.receiver_rms) << " max "
-                << figure(report.receiver_max) << " " << result.length_unit << "; sources rms "
-                << figure(report.source_rms) << " max " << figure(report.source_max) << "; emission times max "
-                << figure(report.emission_max) << " " << result.time_unit
-                << (report.alignment.mirrored ? " (mirrored)" : "") << "\n";
+                << figure(report.receiver_max) << " " << result.length_unit << "; ";
+      if (solution.far_field) {
+        constexpr double kDegrees = 180 / 3.14159265358979323846;
+        std::cout << "directions rms " << figure(report.direction_rms * kDegrees) << " max "
+                  << figure(report.direction_max * kDegrees) << " degrees";
+      } else {
+        std::cout << "sources rms " << figure(report.source_rms) << " max " << figure(report.source_max)
+                  << "; emission times max " << figure(report.emission_max) << " " << result.time_unit;
+      }
+      std::cout << (report.alignment.mirrored ? " (mirrored)" : "") << "\n";
     }
     if (a->max_error >= 0) {
       const bool pass = best <= a->max_error;

@@ -44,11 +44,11 @@ Run add_verify_command(CLI::App& app) {
     double worst = 0;
     for (std::size_t k = 0; k < result.solutions.size(); ++k) {
       const Solution& solution = result.solutions[k];
-      const VerifyReport report = verify_configuration(instance, solution.configuration, eps);
+      const VerifyReport report = verify_solution(instance, solution, eps);
       all_pass = all_pass && report.pass;
       worst = std::max(worst, report.max_residual);
-      std::cout << "  solution " << k + 1 << ": " << (report.pass ? "pass" : "FAIL") << ", "
-                << describe_residual(instance, report);
+      std::cout << "  solution " << k + 1 << (solution.far_field ? " (far-field model)" : "") << ": "
+                << (report.pass ? "pass" : "FAIL") << ", " << describe_residual(instance, report);
       if (!report.pass) std::cout << ", " << report.violations << " entries above eps";
       if (solution.verified && !report.pass) std::cout << " (the result claims it verified)";
       std::cout << "\n";

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <tdoa/configuration.h>
+#include <tdoa/result.h>
 
 #include <Eigen/Core>
 
@@ -23,10 +24,20 @@ struct ComparisonReport {
   double receiver_rms = 0, receiver_max = 0;
   double source_rms = 0, source_max = 0;
   double emission_rms = 0, emission_max = 0;  // time units; emission times need no alignment
+  double direction_rms = 0, direction_max = 0;  // far field: angles in radians
 };
 
 // Aligns `estimate` onto `truth` using all receivers and sources together, then measures the
 // distances. Counts and dimensions must agree (std::invalid_argument otherwise).
 ComparisonReport compare_configurations(const Configuration& estimate, const Configuration& truth);
+
+// A far-field solution against the truth: aligns the receivers alone, then measures the angle
+// between each rotated direction and the true one, from the source towards the centroid of the
+// receivers. Source and emission errors stay 0. Counts must agree (std::invalid_argument).
+ComparisonReport compare_far_field(const Eigen::MatrixXd& receivers, const FarFieldModel& model,
+                                   const Configuration& truth);
+
+// Whichever of the two a solution calls for.
+ComparisonReport compare_solution(const Solution& solution, const Configuration& truth);
 
 }  // namespace tdoa

@@ -12,15 +12,24 @@ namespace tdoa {
 
 enum class InstanceFormat { kCsv, kJson };
 
+// What a method needs beyond a valid instance, checked by the readers so that a violation is
+// reported at its place in the file.
+struct InstanceRequirements {
+  bool every_entry_heard = false;  // no missing entries
+  std::string needed_by;           // who needs it, for the message ("the far-field factorization")
+};
+
 // The format a path's extension names: .json (any case) is JSON, anything else CSV.
 InstanceFormat instance_format_of(const std::string& path);
 
 // Reads an instance in the format of its extension.
-Instance read_instance(const std::string& path);
+Instance read_instance(const std::string& path, const InstanceRequirements& requirements = {});
 
 // Parse instance text. `file` names the source in error messages.
-Instance parse_instance_csv(std::string_view text, const std::string& file = "<input>");
-Instance parse_instance_json(std::string_view text, const std::string& file = "<input>");
+Instance parse_instance_csv(std::string_view text, const std::string& file = "<input>",
+                            const InstanceRequirements& requirements = {});
+Instance parse_instance_json(std::string_view text, const std::string& file = "<input>",
+                             const InstanceRequirements& requirements = {});
 
 std::string format_instance_csv(const Instance& instance);
 std::string format_instance_json(const Instance& instance);
@@ -32,6 +41,6 @@ void write_instance(const Instance& instance, const std::string& path, InstanceF
 // Checks what no single cell shows: counts, signals heard by too few receivers, time differences
 // the extent cannot explain. The readers call it; call it yourself on instances you build.
 // Throws InputError (located at the instance as a whole: the readers add lines and columns).
-void validate_instance(const Instance& instance);
+void validate_instance(const Instance& instance, const InstanceRequirements& requirements = {});
 
 }  // namespace tdoa

@@ -27,13 +27,24 @@ struct Box {
   Eigen::VectorXd upper;
 };
 
+// Far-field solutions (tdoa farfield): the sources are too far away to place; each signal has a
+// unit direction of propagation n_j (from the source towards the receivers) and an offset C_j,
+// with c t_ij = z_i . n_j + C_j. The configuration then has receivers only.
+struct FarFieldModel {
+  Eigen::MatrixXd directions;  // dim x m, unit
+  Eigen::VectorXd offsets;     // m, length units
+};
+
 struct Solution {
   Configuration configuration;        // gauge frame, length units of the instance
   double max_residual = 0.0;          // max |t_ij - u_j - |M_i - S_j|/c| over heard entries
+                                      // (far field: max |t_ij - (z_i . n_j + C_j)/c|)
   bool verified = false;              // max_residual <= eps, checked by verify_configuration
   std::optional<Box> box;             // searches: the enclosure of this solution's cluster
   std::int64_t box_count = 0;         // searches: how many boxes the cluster has
   std::vector<Box> boxes;             // searches with --boxes: every box of the cluster
+  std::optional<FarFieldModel> far_field;  // far-field solutions: in place of sources and times
+  std::string note;                   // what this solution assumes or leaves undetermined
 };
 
 struct Stats {

@@ -5,6 +5,9 @@
 #include <tdoa/compare.h>
 #include <tdoa/configuration.h>
 #include <tdoa/errors.h>
+#include <tdoa/far_field.h>
+#include <tdoa/far_field_calibration.h>
+#include <tdoa/far_field_refine.h>
 #include <tdoa/instance.h>
 #include <tdoa/instance_io.h>
 #include <tdoa/result.h>

@@ -3,6 +3,7 @@
 
 #include <tdoa/configuration.h>
 #include <tdoa/instance.h>
+#include <tdoa/result.h>
 
 namespace tdoa {
 
@@ -21,6 +22,15 @@ struct VerifyReport {
 // the instance's counts and dimension (std::invalid_argument otherwise).
 VerifyReport verify_configuration(const Instance& instance, const Configuration& configuration,
                                   double eps);
+
+// The far-field model of a solution: |t_ij - (z_i . n_j + C_j) / c| <= eps for every heard
+// entry. It checks the plane-wave approximation, which sources at a finite distance violate by
+// about (array size)^2 / (2 distance).
+VerifyReport verify_far_field(const Instance& instance, const Eigen::MatrixXd& receivers,
+                              const FarFieldModel& model, double eps);
+
+// Whichever of the two a solution calls for.
+VerifyReport verify_solution(const Instance& instance, const Solution& solution, double eps);
 
 // The residual of one entry: t_ij - u_j - |M_i - S_j| / c (signed, time units).
 double entry_residual(const Instance& instance, const Configuration& configuration, int receiver,

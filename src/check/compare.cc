@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace tdoa {
@@ -61,6 +63,36 @@ ComparisonReport compare_configurations(const Configuration& estimate, const Con
     report.emission_max = dt.maxCoeff();
   }
   return report;
+}
+
+ComparisonReport compare_far_field(const Eigen::MatrixXd& receivers, const FarFieldModel& model,
+                                   const Configuration& truth) {
+  if (receivers.rows() != truth.dim() || receivers.cols() != truth.num_receivers() ||
+      model.directions.rows() != truth.dim() || model.directions.cols() != truth.num_sources()) {
+    throw std::invalid_argument("compare_far_field: solution and truth differ in dimension or counts");
+  }
+  ComparisonReport report;
+  report.alignment = best_rigid_transform(receivers, truth.receivers);
+  const Eigen::MatrixXd aligned = (report.alignment.rotation * receivers).colwise() + report.alignment.translation;
+  distances(aligned, truth.receivers, &report.receiver_rms, &report.receiver_max);
+  const Eigen::VectorXd centre = truth.receivers.rowwise().mean();
+  const Eigen::Index m = model.directions.cols();
+  double sum = 0;
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Eigen::VectorXd true_direction = (centre - truth.sources.col(j)).normalized();
+    // 2 asin(chord / 2): exact for small angles, where acos loses half the digits.
+    const double chord = ((report.alignment.rotation * model.directions.col(j)).normalized() - true_direction).norm();
+    const double angle = 2 * std::asin(std::min(1.0, chord / 2));
+    sum += angle * angle;
+    report.direction_max = std::max(report.direction_max, angle);
+  }
+  if (m > 0) report.direction_rms = std::sqrt(sum / static_cast<double>(m));
+  return report;
+}
+
+ComparisonReport compare_solution(const Solution& solution, const Configuration& truth) {
+  if (solution.far_field) return compare_far_field(solution.configuration.receivers, *solution.far_field, truth);
+  return compare_configurations(solution.configuration, truth);
 }
 
 }  // namespace tdoa

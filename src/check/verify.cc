@@ -12,19 +12,16 @@ double entry_residual(const Instance& instance, const Configuration& configurati
   return instance.times(receiver, signal) - emission - distance / instance.speed_per_time_unit();
 }
 
-VerifyReport verify_configuration(const Instance& instance, const Configuration& configuration,
-                                  double eps) {
-  if (configuration.dim() != instance.dim || configuration.num_receivers() != instance.num_receivers() ||
-      configuration.num_sources() != instance.num_signals() ||
-      configuration.emission_times.size() != instance.num_signals()) {
-    throw std::invalid_argument("verify_configuration: the configuration does not match the instance's "
-                                "dimension, receivers and signals");
-  }
+namespace {
+
+// The worst |residual(i, j)| over heard entries, and how many exceed eps.
+template <typename Residual>
+VerifyReport check_entries(const Instance& instance, double eps, Residual residual_of) {
   VerifyReport report;
   for (int j = 0; j < instance.num_signals(); ++j) {
     for (int i = 0; i < instance.num_receivers(); ++i) {
       if (!instance.heard(i, j)) continue;
-      const double residual = std::abs(entry_residual(instance, configuration, i, j));
+      const double residual = std::abs(residual_of(i, j));
       ++report.entries_checked;
       // A NaN residual (non-finite coordinates) is a violation, never a pass.
       if (!(residual <= eps)) ++report.violations;
@@ -37,6 +34,39 @@ VerifyReport verify_configuration(const Instance& instance, const Configuration&
   }
   report.pass = report.violations == 0;
   return report;
+}
+
+}  // namespace
+
+VerifyReport verify_configuration(const Instance& instance, const Configuration& configuration,
+                                  double eps) {
+  if (configuration.dim() != instance.dim || configuration.num_receivers() != instance.num_receivers() ||
+      configuration.num_sources() != instance.num_signals() ||
+      configuration.emission_times.size() != instance.num_signals()) {
+    throw std::invalid_argument("verify_configuration: the configuration does not match the instance's "
+                                "dimension, receivers and signals");
+  }
+  return check_entries(instance, eps,
+                       [&](int i, int j) { return entry_residual(instance, configuration, i, j); });
+}
+
+VerifyReport verify_far_field(const Instance& instance, const Eigen::MatrixXd& receivers,
+                              const FarFieldModel& model, double eps) {
+  if (receivers.rows() != instance.dim || receivers.cols() != instance.num_receivers() ||
+      model.directions.rows() != instance.dim || model.directions.cols() != instance.num_signals() ||
+      model.offsets.size() != instance.num_signals()) {
+    throw std::invalid_argument("verify_far_field: the solution does not match the instance's dimension, "
+                                "receivers and signals");
+  }
+  const double c = instance.speed_per_time_unit();
+  return check_entries(instance, eps, [&](int i, int j) {
+    return instance.times(i, j) - (receivers.col(i).dot(model.directions.col(j)) + model.offsets(j)) / c;
+  });
+}
+
+VerifyReport verify_solution(const Instance& instance, const Solution& solution, double eps) {
+  if (solution.far_field) return verify_far_field(instance, solution.configuration.receivers, *solution.far_field, eps);
+  return verify_configuration(instance, solution.configuration, eps);
 }
 
 }  // namespace tdoa

@@ -122,7 +122,8 @@ void MetadataReader::apply(std::string_view raw_key, std::string_view raw_value,
   }
 }
 
-void check_instance(const Instance& instance, const InstanceLocator& where) {
+void check_instance(const Instance& instance, const InstanceLocator& where,
+                    const InstanceRequirements& requirements) {
   const int n = instance.num_receivers();
   const int m = instance.num_signals();
 
@@ -218,6 +219,16 @@ void check_instance(const Instance& instance, const InstanceLocator& where) {
                                             " is heard by " + std::to_string(instance.num_heard(j)) +
                                             " receiver(s); it needs at least 2 to carry information");
     }
+    if (requirements.every_entry_heard) {
+      for (int i = 0; i < n; ++i) {
+        if (instance.heard(i, j)) continue;
+        throw InputError(where.entry(i, j),
+                         "signal " + quoted(instance.signals[static_cast<std::size_t>(j)]) + " is not heard by receiver " +
+                             quoted(instance.receivers[static_cast<std::size_t>(i)]) + "; " +
+                             (requirements.needed_by.empty() ? std::string("this method") : requirements.needed_by) +
+                             " needs every receiver to hear every signal");
+      }
+    }
     if (instance.mode == Mode::kToa) {
       for (int i = 0; i < n; ++i) {
         if (instance.heard(i, j) && instance.times(i, j) < -eps) {
@@ -276,8 +287,8 @@ void check_instance(const Instance& instance, const InstanceLocator& where) {
 
 namespace tdoa {
 
-void validate_instance(const Instance& instance) {
-  io::check_instance(instance, io::FileLocator(instance.name.empty() ? "<instance>" : instance.name));
+void validate_instance(const Instance& instance, const InstanceRequirements& requirements) {
+  io::check_instance(instance, io::FileLocator(instance.name.empty() ? "<instance>" : instance.name), requirements);
 }
 
 }  // namespace tdoa

@@ -4,6 +4,7 @@
 
 #include <tdoa/errors.h>
 #include <tdoa/instance.h>
+#include <tdoa/instance_io.h>
 
 #include <map>
 #include <string>
@@ -58,6 +59,7 @@ class MetadataReader {
 };
 
 // Checks the instance as a whole (see validate_instance in tdoa/instance_io.h).
-void check_instance(const Instance& instance, const InstanceLocator& where);
+void check_instance(const Instance& instance, const InstanceLocator& where,
+                    const InstanceRequirements& requirements = {});
 
 }  // namespace tdoa::io

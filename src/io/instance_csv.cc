@@ -156,7 +156,7 @@ std::string csv_cell(const std::string& text, char delimiter) {
 
 }  // namespace
 
-Instance parse_instance_csv(std::string_view text, const std::string& file) {
+Instance parse_instance_csv(std::string_view text, const std::string& file, const InstanceRequirements& requirements) {
   if (text.find('\0') != std::string_view::npos) {
     const auto [line, column] = io::line_and_column(text, text.find('\0'));
     throw InputError({file, line, column}, "not a text file (contains a NUL byte)");
@@ -262,7 +262,7 @@ Instance parse_instance_csv(std::string_view text, const std::string& file) {
   for (int j = 0; j < m; ++j) {
     for (int i = 0; i < n; ++i) instance.times(i, j) = rows[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)];
   }
-  io::check_instance(instance, where);
+  io::check_instance(instance, where, requirements);
   return instance;
 }
 

@@ -12,9 +12,10 @@ InstanceFormat instance_format_of(const std::string& path) {
   return ext == ".json" ? InstanceFormat::kJson : InstanceFormat::kCsv;
 }
 
-Instance read_instance(const std::string& path) {
+Instance read_instance(const std::string& path, const InstanceRequirements& requirements) {
   const std::string text = io::read_text_file(path);
-  return instance_format_of(path) == InstanceFormat::kJson ? parse_instance_json(text, path) : parse_instance_csv(text, path);
+  return instance_format_of(path) == InstanceFormat::kJson ? parse_instance_json(text, path, requirements)
+                                                           : parse_instance_csv(text, path, requirements);
 }
 
 void write_instance(const Instance& instance, const std::string& path, InstanceFormat format) {

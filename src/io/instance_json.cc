@@ -32,7 +32,7 @@ class JsonLocator final : public io::InstanceLocator {
 
 }  // namespace
 
-Instance parse_instance_json(std::string_view text, const std::string& file) {
+Instance parse_instance_json(std::string_view text, const std::string& file, const InstanceRequirements& requirements) {
   const io::Json document = io::parse_json_document(text, file);
   const io::JsonObjectReader root(document, file, "");
   std::vector<std::string> allowed = {"format", "version", "signal_column", "receivers", "signals"};
@@ -91,7 +91,7 @@ Instance parse_instance_json(std::string_view text, const std::string& file) {
                           : io::json_number(value, {file, 0, 0, pointer + "/times/" + std::to_string(i)});
     }
   }
-  io::check_instance(instance, JsonLocator(file));
+  io::check_instance(instance, JsonLocator(file), requirements);
   return instance;
 }
 

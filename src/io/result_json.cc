@@ -99,7 +99,14 @@ std::string format_result_json(const Result& result) {
   io::Json solutions = io::Json::array();
   for (const Solution& solution : result.solutions) {
     io::Json s;
-    add_configuration(s, solution.configuration);
+    if (solution.far_field) {
+      s["receivers"] = points_json(solution.configuration.receivers);
+      s["directions"] = points_json(solution.far_field->directions);
+      s["offsets"] = numbers_json(solution.far_field->offsets);
+    } else {
+      add_configuration(s, solution.configuration);
+    }
+    if (!solution.note.empty()) s["note"] = solution.note;
     s["max_residual"] = finite_or_null(solution.max_residual);
     s["verified"] = solution.verified;
     if (solution.box) {
@@ -156,7 +163,19 @@ Result parse_result_json(std::string_view text, const std::string& file) {
   for (std::size_t k = 0; k < solutions.size(); ++k) {
     const io::JsonObjectReader reader(solutions[k], file, "/solutions/" + std::to_string(k));
     Solution solution;
-    solution.configuration = read_configuration(reader, result.dim);
+    if (reader.has("directions")) {
+      solution.configuration.receivers = reader.points("receivers", result.dim);
+      solution.configuration.sources.resize(result.dim, 0);
+      FarFieldModel model{reader.points("directions", result.dim), reader.numbers("offsets")};
+      if (model.offsets.size() != model.directions.cols()) {
+        throw InputError(reader.where("offsets"), "expected " + std::to_string(model.directions.cols()) +
+                                                      " offsets, one per direction");
+      }
+      solution.far_field = std::move(model);
+    } else {
+      solution.configuration = read_configuration(reader, result.dim);
+    }
+    if (reader.has("note")) solution.note = reader.string("note");
     const io::Json& residual = reader.get("max_residual");
     solution.max_residual = residual.is_null() ? std::numeric_limits<double>::quiet_NaN()
                                                : reader.number("max_residual");
@@ -214,16 +233,19 @@ void check_result_matches(const Result& result, const Instance& instance, const 
                                                      to_string(instance.time_unit) + "'");
   }
   for (std::size_t k = 0; k < result.solutions.size(); ++k) {
-    const Configuration& c = result.solutions[k].configuration;
+    const Solution& r = result.solutions[k];
+    const Configuration& c = r.configuration;
     const std::string base = result.status == status::kTruth ? "" : "/solutions/" + std::to_string(k);
     if (c.num_receivers() != instance.num_receivers()) {
       throw InputError({file, 0, 0, base + "/receivers"},
                        "has " + std::to_string(c.num_receivers()) + " receivers but the instance has " +
                            std::to_string(instance.num_receivers()));
     }
-    if (c.num_sources() != instance.num_signals()) {
-      throw InputError({file, 0, 0, base + "/sources"},
-                       "has " + std::to_string(c.num_sources()) + " sources but the instance has " +
+    const auto signals = r.far_field ? r.far_field->directions.cols() : c.num_sources();
+    if (signals != instance.num_signals()) {
+      throw InputError({file, 0, 0, base + (r.far_field ? "/directions" : "/sources")},
+                       "has " + std::to_string(signals) + (r.far_field ? " directions" : " sources") +
+                           " but the instance has " +
                            std::to_string(instance.num_signals()) + " signals");
     }
   }

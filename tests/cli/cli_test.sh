@@ -111,5 +111,26 @@ expect 0 '"solutions": \[\]' -- cat "$work/none.json"
 expect 2 "works in the plane" -- "$tdoa" solve "$data/room.csv" -q
 expect 2 "eps takes a number" -- "$tdoa" solve "$data/unit-disc.csv" --eps fast -q
 
+# Far field (Kuang et al.): the bundled example, its failure modes, and bad input.
+ff=$(dirname "$bad")/farfield
+expect 0 "^status SOLVED: solved; refined by Levenberg-Marquardt" -- "$tdoa" farfield "$data/far-field.csv" -o "$work/ff.json"
+expect 0 '"directions": \[' -- cat "$work/ff.json"
+expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/ff.json" "$data/far-field.truth.json" --max-error 1e-3
+# Sources at distance 1000 bend the plane waves by about 1e-4: the far-field model misses eps.
+expect 6 "solution 1 \(far-field model\): FAIL" -- "$tdoa" verify "$data/far-field.csv" "$work/ff.json"
+expect 0 "^PASS" -- "$tdoa" verify "$data/far-field.csv" "$work/ff.json" --eps 1e-4
+expect 0 "refined by alternating optimization" -- "$tdoa" farfield "$data/far-field.csv" --refine alternating
+expect 0 "^status SOLVED: solved$" -- "$tdoa" farfield "$data/far-field.csv" --refine none --reduction first-receiver
+# The near-field refinement started from it explains the data within eps.
+expect 0 "solution 1 \(near field\): verified" -- "$tdoa" farfield "$data/far-field.csv" --near-field 1000 -o "$work/ffn.json"
+expect 6 "solution 1: pass, max residual" -- "$tdoa" verify "$data/far-field.csv" "$work/ffn.json"
+expect 4 "^status RANK_DEFICIENT: the data have rank 2 < 3" -- "$tdoa" farfield "$ff/planar_receivers.csv" -o "$work/ffp.json"
+expect 0 "receivers lie on a common plane" -- cat "$work/ffp.json"
+expect 4 "^status TOO_FEW_DATA: .*need at least 6" -- "$tdoa" farfield "$data/plane-receivers.csv"
+awk -F, 'BEGIN { OFS = "," } $1 == "s3" { $3 = "" } { print }' "$data/far-field.csv" >"$work/ff_missing.csv"
+expect 3 "ff_missing.csv:11:[0-9]+: signal 's3' is not heard by receiver 'r2'; the far-field factorization needs every receiver" -- "$tdoa" farfield "$work/ff_missing.csv" -o "$work/ffm.json"
+expect_absent "$work/ffm.json"
+expect 2 "refine" -- "$tdoa" farfield "$data/far-field.csv" --refine newton
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
