@@ -258,8 +258,9 @@ TEST(FarFieldFailure, OverdeterminedIndefiniteMetricIsFittedOrRefused) {
   EXPECT_EQ(solve_far_field(data.distances(), strict).status, FarFieldStatus::kNotPositiveDefinite);
 }
 
-// The fitted A is no worse than the paper's start A = I on what it minimizes.
-TEST(FarFieldMetric, FitNoWorseThanIdentity) {
+// The fitted A is no worse than the paper's start A = I on what it minimizes, and does not
+// flatten the directions into a plane.
+TEST(FarFieldMetric, FitNoWorseThanIdentityAndWellConditioned) {
   sim::Random random(8);
   for (int trial = 0; trial < 20; ++trial) {
     Eigen::MatrixXd n(3, 10);
@@ -271,6 +272,8 @@ TEST(FarFieldMetric, FitNoWorseThanIdentity) {
       return ((f * n).colwise().squaredNorm().array() - 1).square().sum();
     };
     EXPECT_LE(cost(a), cost(Eigen::MatrixXd::Identity(3, 3)) + 1e-15);
+    const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(a).singularValues();
+    EXPECT_GE(sigma(2), 1e-3 * sigma(0));
   }
 }
 

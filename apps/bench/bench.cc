@@ -4,6 +4,8 @@
 //                         per search, a summary with per-instance time ratios.
 //   tdoa-bench precision  time and nodes against the target width for one instance (their Fig. 4).
 //   tdoa-bench band       nanoseconds per signal of the band test beside the one-point floor.
+//   tdoa-bench farfield   the far-field studies of Kuang et al. (far_field_bench.cc).
+#include "far_field_bench.h"
 #include "search/band_test.h"
 
 #include <tdoa/configuration.h>
@@ -221,7 +223,7 @@ int run_band(int receivers, double radius, int repeats) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"tdoa-bench: measurements of the certified search (see docs/bench/)"};
+  CLI::App app{"tdoa-bench: measurements of the certified search (docs/bench/) and the far-field solvers (docs/far_field/)"};
   app.require_subcommand(1);
   ProtocolArgs p;
   CLI::App* protocol = app.add_subcommand("protocol", "Schindelhauer & Wendeberg's protocol, both strategies");
@@ -249,7 +251,11 @@ int main(int argc, char** argv) {
   band->add_option("--radius", radius, "Box radius")->capture_default_str();
   band->add_option("--repeats", repeats, "Repeats of 256 signals")->capture_default_str();
 
+  CLI::App* far_field = nullptr;
+  const auto run_far_field = tdoa::bench::add_far_field_command(app, &far_field);
+
   CLI11_PARSE(app, argc, argv);
+  if (far_field->parsed()) return run_far_field();
   if (protocol->parsed()) return run_protocol(p);
   if (precision->parsed()) return run_precision(signals, seed, threads, precision_csv);
   return run_band(receivers, radius, repeats);

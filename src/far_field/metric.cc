@@ -4,8 +4,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace tdoa::far_field {
+
+namespace {
+
+// Fitted metric factors must keep their smallest singular value above this share of the largest.
+constexpr double kMinInverseCondition = 1e-3;
+
+}  // namespace
 
 Eigen::MatrixXd metric_constraints(const Eigen::MatrixXd& directions) {
   const int dim = static_cast<int>(directions.rows());
@@ -113,20 +121,37 @@ Eigen::MatrixXd refine_metric_factor(const Eigen::MatrixXd& directions, Eigen::M
 
 }  // namespace
 
+double inverse_condition(const Eigen::MatrixXd& factor) {
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(factor).singularValues();
+  return sigma(0) > 0 ? sigma(sigma.size() - 1) / sigma(0) : 0.0;
+}
+
 Eigen::MatrixXd fit_metric_factor(const Eigen::MatrixXd& directions, const Eigen::MatrixXd& metric) {
   const int dim = static_cast<int>(directions.rows());
-  const Eigen::MatrixXd from_identity = refine_metric_factor(directions, Eigen::MatrixXd::Identity(dim, dim));
+  std::vector<Eigen::MatrixXd> candidates = {Eigen::MatrixXd::Identity(dim, dim)};
+  candidates.push_back(refine_metric_factor(directions, candidates.front()));
 
   // The nearest positive definite matrix: negative eigenvalues raised to a small positive one.
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(metric);
   const double largest = eigen.eigenvalues().cwiseAbs().maxCoeff();
-  const Eigen::VectorXd clipped = eigen.eigenvalues().cwiseMax(1e-3 * std::max(largest, 1e-300));
+  const Eigen::VectorXd clipped = eigen.eigenvalues().cwiseMax(kMinInverseCondition * std::max(largest, 1e-300));
   const Eigen::MatrixXd nearest = eigen.eigenvectors() * clipped.asDiagonal() * eigen.eigenvectors().transpose();
-  const std::optional<Eigen::MatrixXd> start = factor_metric(nearest);
-  if (!start) return from_identity;
-  const Eigen::MatrixXd from_nearest = refine_metric_factor(directions, *start);
-  return metric_fit_cost(directions, from_nearest) < metric_fit_cost(directions, from_identity) ? from_nearest
-                                                                                                : from_identity;
+  if (const std::optional<Eigen::MatrixXd> start = factor_metric(nearest)) {
+    candidates.push_back(*start);
+    candidates.push_back(refine_metric_factor(directions, *start));
+  }
+  // The best fit often flattens the directions into a plane (B singular: the data would be
+  // better explained by a cylinder than an ellipsoid), which leaves the receivers' coordinates
+  // along the normal undetermined. Prefer the best fit that keeps A well conditioned.
+  const Eigen::MatrixXd* best = nullptr;
+  for (const bool require_conditioned : {true, false}) {
+    for (const Eigen::MatrixXd& a : candidates) {
+      if (require_conditioned && inverse_condition(a) < kMinInverseCondition) continue;
+      if (!best || metric_fit_cost(directions, a) < metric_fit_cost(directions, *best)) best = &a;
+    }
+    if (best) break;
+  }
+  return *best;
 }
 
 }  // namespace tdoa::far_field

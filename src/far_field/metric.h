@@ -32,7 +32,9 @@ MetricEstimate estimate_metric(const Eigen::MatrixXd& directions, double cone_to
 std::optional<Eigen::MatrixXd> factor_metric(const Eigen::MatrixXd& metric);
 
 // A minimizing sum_j (|A n~_j|^2 - 1)^2 by Levenberg-Marquardt, started from A = I (the paper)
-// and from the factor of the nearest positive definite B; the better of the two.
+// and from the factor of the nearest positive definite B (eigenvalues clipped at 1e-3 of the
+// largest): the best of the two fits and the two starts whose condition number is at most 1e3
+// (A = I always is), so never worse than the paper's start.
 Eigen::MatrixXd fit_metric_factor(const Eigen::MatrixXd& directions, const Eigen::MatrixXd& metric);
 
 }  // namespace tdoa::far_field

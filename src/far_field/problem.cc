@@ -79,73 +79,76 @@ State retract(const State& state, const Eigen::VectorXd& delta) {
   return moved;
 }
 
-Eigen::VectorXd damped_step(const Eigen::MatrixXd& distances, const State& state, double lambda) {
+NormalEquations normal_equations(const Eigen::MatrixXd& distances, const State& state) {
   const Eigen::Index dim = state.positions.rows(), n = distances.rows(), m = distances.cols();
   const Eigen::Index p = dim * (n - 1);  // position parameters
   const Eigen::VectorXd r = residuals(distances, state);
+  NormalEquations eq;
+  eq.dim = dim;
 
   // Positions: block diagonal (receiver i only meets the directions): sum_j n_j n_j^T.
-  Eigen::MatrixXd positions_block = Eigen::MatrixXd::Zero(p, p);
-  Eigen::VectorXd positions_gradient = Eigen::VectorXd::Zero(p);
+  const Eigen::MatrixXd outer = state.directions * state.directions.transpose();
+  eq.positions_block = Eigen::MatrixXd::Zero(p, p);
+  eq.positions_gradient = Eigen::VectorXd::Zero(p);
   for (Eigen::Index i = 1; i < n; ++i) {
-    Eigen::MatrixXd block = state.directions * state.directions.transpose();
-    positions_block.block((i - 1) * dim, (i - 1) * dim, dim, dim) = block;
+    eq.positions_block.block((i - 1) * dim, (i - 1) * dim, dim, dim) = outer;
     for (Eigen::Index j = 0; j < m; ++j) {
-      positions_gradient.segment((i - 1) * dim, dim) -= state.directions.col(j) * r(i + n * j);
+      eq.positions_gradient.segment((i - 1) * dim, dim) -= state.directions.col(j) * r(i + n * j);
     }
   }
 
-  // Per signal: its block H_j (dim x dim), its coupling W_j (p x dim) and its gradient g_j. The
-  // derivative of r_ij by signal j's parameters is a_ij = (-T_j^T z_i, -1), by z_i it is -n_j.
-  std::vector<Eigen::MatrixXd> signal_blocks(static_cast<std::size_t>(m)), couplings(static_cast<std::size_t>(m));
-  std::vector<Eigen::VectorXd> signal_gradients(static_cast<std::size_t>(m));
+  // Per signal: its block H_j, its coupling W_j and its gradient g_j. The derivative of r_ij by
+  // signal j's parameters is a_ij = (-T_j^T z_i, -1), by z_i it is -n_j.
+  eq.signal_blocks.assign(static_cast<std::size_t>(m), Eigen::MatrixXd::Zero(dim, dim));
+  eq.couplings.assign(static_cast<std::size_t>(m), Eigen::MatrixXd::Zero(p, dim));
+  eq.signal_gradients.assign(static_cast<std::size_t>(m), Eigen::VectorXd::Zero(dim));
+  Eigen::VectorXd a(dim);
   for (Eigen::Index j = 0; j < m; ++j) {
+    const auto k = static_cast<std::size_t>(j);
     const Eigen::MatrixXd tangent = tangent_basis(state.directions.col(j));
-    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(dim, dim);
-    Eigen::MatrixXd w = Eigen::MatrixXd::Zero(p, dim);
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(dim);
     for (Eigen::Index i = 0; i < n; ++i) {
-      Eigen::VectorXd a(dim);
       a.head(dim - 1) = -tangent.transpose() * state.positions.col(i);
       a(dim - 1) = -1.0;
-      h += a * a.transpose();
-      g += a * r(i + n * j);
-      if (i > 0) w.block((i - 1) * dim, 0, dim, dim) = -state.directions.col(j) * a.transpose();
+      eq.signal_blocks[k] += a * a.transpose();
+      eq.signal_gradients[k] += a * r(i + n * j);
+      if (i > 0) eq.couplings[k].block((i - 1) * dim, 0, dim, dim) = -state.directions.col(j) * a.transpose();
     }
-    signal_blocks[static_cast<std::size_t>(j)] = h;
-    couplings[static_cast<std::size_t>(j)] = w;
-    signal_gradients[static_cast<std::size_t>(j)] = g;
   }
+  return eq;
+}
 
+Eigen::VectorXd damped_step(const NormalEquations& eq, double lambda) {
+  const Eigen::Index dim = eq.dim, p = eq.positions_block.rows();
+  const auto m = eq.signal_blocks.size();
   // Marquardt's damping of every diagonal entry (floored, so the gauge's flat directions stay
   // invertible), then the Schur complement S = H_zz - sum_j W_j H_j^-1 W_j^T.
-  auto damp = [lambda](Eigen::MatrixXd& block) {
+  auto damped = [lambda](Eigen::MatrixXd block) {
     const double floor = 1e-12 * std::max(block.diagonal().maxCoeff(), 1e-300);
     block.diagonal() += lambda * block.diagonal().cwiseMax(floor);
+    return block;
   };
-  damp(positions_block);
-  Eigen::MatrixXd schur = positions_block;
-  Eigen::VectorXd rhs = -positions_gradient;
+  Eigen::MatrixXd schur = damped(eq.positions_block);
+  Eigen::VectorXd rhs = -eq.positions_gradient;
   std::vector<Eigen::LDLT<Eigen::MatrixXd>> inverses;
-  inverses.reserve(static_cast<std::size_t>(m));
-  for (Eigen::Index j = 0; j < m; ++j) {
-    const auto k = static_cast<std::size_t>(j);
-    damp(signal_blocks[k]);
-    inverses.emplace_back(signal_blocks[k]);
+  inverses.reserve(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    inverses.emplace_back(damped(eq.signal_blocks[k]));
     if (p == 0) continue;
-    const Eigen::MatrixXd hinv_wt = inverses.back().solve(couplings[k].transpose());
-    schur -= couplings[k] * hinv_wt;
-    rhs += couplings[k] * inverses.back().solve(signal_gradients[k]);
+    schur.noalias() -= eq.couplings[k] * inverses.back().solve(eq.couplings[k].transpose());
+    rhs.noalias() += eq.couplings[k] * inverses.back().solve(eq.signal_gradients[k]);
   }
-  Eigen::VectorXd delta(parameter_count(state));
+  Eigen::VectorXd delta(p + dim * static_cast<Eigen::Index>(m));
   if (p > 0) delta.head(p) = schur.ldlt().solve(rhs);
-  for (Eigen::Index j = 0; j < m; ++j) {
-    const auto k = static_cast<std::size_t>(j);
-    Eigen::VectorXd right = -signal_gradients[k];
-    if (p > 0) right -= couplings[k].transpose() * delta.head(p);
-    delta.segment(signal_base(state, j), dim) = inverses[k].solve(right);
+  for (std::size_t k = 0; k < m; ++k) {
+    Eigen::VectorXd right = -eq.signal_gradients[k];
+    if (p > 0) right.noalias() -= eq.couplings[k].transpose() * delta.head(p);
+    delta.segment(p + dim * static_cast<Eigen::Index>(k), dim) = inverses[k].solve(right);
   }
   return delta;
+}
+
+Eigen::VectorXd damped_step(const Eigen::MatrixXd& distances, const State& state, double lambda) {
+  return damped_step(normal_equations(distances, state), lambda);
 }
 
 }  // namespace tdoa::far_field

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 namespace tdoa::far_field {
 
 struct State {
@@ -34,10 +36,22 @@ Eigen::MatrixXd jacobian(const Eigen::MatrixXd& distances, const State& state);
 // The state moved by a parameter step.
 State retract(const State& state, const Eigen::VectorXd& delta);
 
+// J^T J and J^T r by blocks: each residual couples one receiver with one signal, so the positions
+// block is block diagonal, each signal has its own dim x dim block, and they meet in couplings.
+struct NormalEquations {
+  Eigen::Index dim = 0;
+  Eigen::MatrixXd positions_block;            // p x p, p = dim (n - 1)
+  Eigen::VectorXd positions_gradient;         // p
+  std::vector<Eigen::MatrixXd> signal_blocks; // m of dim x dim
+  std::vector<Eigen::MatrixXd> couplings;     // m of p x dim
+  std::vector<Eigen::VectorXd> signal_gradients;
+};
+NormalEquations normal_equations(const Eigen::MatrixXd& distances, const State& state);
+
 // The Levenberg-Marquardt step: the solution of (J^T J + lambda diag(J^T J)) delta = -J^T r,
-// formed block by block (each residual couples one receiver with one signal) and reduced to
-// the positions by the Schur complement of the per-signal blocks, so the cost grows with the
-// number of signals only linearly.
+// reduced to the positions by the Schur complement of the per-signal blocks, so the cost grows
+// with the number of signals only linearly.
+Eigen::VectorXd damped_step(const NormalEquations& equations, double lambda);
 Eigen::VectorXd damped_step(const Eigen::MatrixXd& distances, const State& state, double lambda);
 
 }  // namespace tdoa::far_field

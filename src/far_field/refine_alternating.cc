@@ -20,8 +20,10 @@ FarFieldRefineSummary refine_far_field_alternating(const Eigen::MatrixXd& distan
   double cost = far_field_cost(distances, positions, directions);
   summary.initial_cost = cost;
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
-    // Positions given the directions: linear least squares, centred ~ Z_c N.
-    const Eigen::MatrixXd z = (directions * directions.transpose()).ldlt().solve(directions * centred.transpose());
+    // Positions given the directions: linear least squares, centred ~ Z_c N (minimum norm where
+    // the directions leave a coordinate undetermined).
+    const Eigen::MatrixXd previous_positions = positions, previous_directions = directions;
+    const Eigen::MatrixXd z = directions.transpose().completeOrthogonalDecomposition().solve(centred.transpose());
     positions = z.colwise() - Eigen::VectorXd(z.col(0));
     // Each direction given the positions, globally.
     const Eigen::MatrixXd zc = (positions.colwise() - positions.rowwise().mean()).transpose();
@@ -30,7 +32,13 @@ FarFieldRefineSummary refine_far_field_alternating(const Eigen::MatrixXd& distan
     }
     const double next = far_field_cost(distances, positions, directions);
     const double decrease = cost - next;
-    cost = std::min(cost, next);
+    if (decrease < 0) {  // only rounding can do this: keep the better point and stop
+      positions = previous_positions;
+      directions = previous_directions;
+      summary.converged = true;
+      break;
+    }
+    cost = next;
     summary.iterations = iteration;
     summary.cost_history.push_back(next);
     if (options.callback) {

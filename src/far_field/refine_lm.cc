@@ -20,8 +20,9 @@ FarFieldRefineSummary refine_far_field_lm(const Eigen::MatrixXd& distances, FarF
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     bool accepted = false;
     double decrease = 0;
+    const far_field::NormalEquations equations = far_field::normal_equations(distances, state);
     while (true) {
-      const far_field::State candidate = far_field::retract(state, far_field::damped_step(distances, state, lambda));
+      const far_field::State candidate = far_field::retract(state, far_field::damped_step(equations, lambda));
       const double candidate_cost = cost_of(candidate);
       if (candidate_cost < cost) {
         decrease = cost - candidate_cost;
