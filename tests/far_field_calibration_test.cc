@@ -63,6 +63,47 @@ TEST(FarFieldCalibration, NearFieldStartConvergesWhereThePlaneWaveModelDoesNot) 
   EXPECT_GT(compare_solution(far, s.truth).receiver_max, 1e-4);
 }
 
+TEST(FarFieldCalibration, TimesOfFlightPlaceTheSourcesThemselves) {
+  SimulationOptions o;
+  o.setup = Setup::kFarField;
+  o.distance = 20;
+  o.receivers = 6;
+  o.signals = 10;
+  o.toa = true;
+  o.seed = 8;
+  const Simulation s = simulate(o);
+  FarFieldCalibrationOptions options;
+  options.near_field_distance = 1;  // ignored for TOA: the offsets give each source's range
+  options.eps = 1e-9;
+  const FarFieldCalibration c = calibrate_far_field(s.instance, options);
+  ASSERT_EQ(c.result.solutions.size(), 2u) << c.result.message;
+  EXPECT_TRUE(c.result.solutions[0].verified) << c.result.solutions[0].max_residual;
+  const ComparisonReport near = compare_solution(c.result.solutions[0], s.truth);
+  EXPECT_LT(near.receiver_max, 1e-6);
+  EXPECT_LT(near.source_max, 1e-5);
+  // The start already has each source at about its true range (the far-field model is off by
+  // about 1/40 at distance 20), not at the distance asked for.
+  const Configuration start = near_field_start(s.instance, c.result.solutions[1], 1.0);
+  const Eigen::VectorXd centre = start.receivers.rowwise().mean();
+  const Eigen::VectorXd true_centre = s.truth.receivers.rowwise().mean();
+  for (int j = 0; j < start.num_sources(); ++j) {
+    EXPECT_NEAR((start.sources.col(j) - centre).norm(), (s.truth.sources.col(j) - true_centre).norm(), 0.2);
+  }
+}
+
+TEST(FarFieldCalibration, PlanarInstanceOfThreeDimensionalDataIsFlagged) {
+  SimulationOptions o;
+  o.setup = Setup::kFarField;
+  o.distance = 1e6;
+  o.receivers = 6;
+  o.signals = 10;
+  Simulation s = simulate(o);
+  s.instance.dim = 2;  // a 3-D array read as planar
+  const FarFieldCalibration c = calibrate_far_field(s.instance);
+  EXPECT_NE(c.result.message.find("is the instance 3-D?"), std::string::npos) << c.result.message;
+  for (const Solution& solution : c.result.solutions) EXPECT_FALSE(solution.verified);
+}
+
 TEST(FarFieldCalibration, FailureIsAStatusNotAThrow) {
   const Simulation s = far_field_simulation(1e3, 4, 5, 5);  // 5 signals: the metric needs 6
   const FarFieldCalibration c = calibrate_far_field(s.instance);

@@ -365,6 +365,22 @@ TEST(FarFieldDegenerate, RankOneCollinearReceiversAndParallelDirections) {
   EXPECT_LT(std::min((height - truth).norm(), (height + truth).norm()), 1e-10);
 }
 
+TEST(FarFieldDegenerate, PlaneWithCollinearReceivers) {
+  sim::Random random(19);
+  FarFieldData data = random_data(random, 2, 5, 6);
+  for (int i = 0; i < 5; ++i) data.positions.col(i) = Eigen::Vector2d(0.6, 0.8) * (0.25 * i * i);
+  const FarFieldReport report = solve_far_field(data.distances(), options_for(2));
+  ASSERT_EQ(report.status, FarFieldStatus::kRankDeficient) << report.message;
+  EXPECT_EQ(report.rank, 1);
+  const FarFieldSolution& s = report.solutions[0];
+  EXPECT_NE(s.assumption.find("receivers lie on a common line"), std::string::npos) << s.assumption;
+  EXPECT_LT(s.max_residual, 1e-10);
+  // Known up to the scale a: the spacing along the line in ratios.
+  const Eigen::VectorXd along = s.positions.row(0).transpose();
+  EXPECT_NEAR(along(4) / along(2), 4.0, 1e-10);
+  EXPECT_LE(s.directions.colwise().norm().maxCoeff(), 1 + 1e-12);
+}
+
 // --- The per-direction subproblem of the alternating refinement.
 
 TEST(FarFieldDirectionFit, GlobalMinimumBeatsDenseSampling) {

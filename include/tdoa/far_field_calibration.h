@@ -24,8 +24,8 @@ struct FarFieldCalibrationOptions {
   FarFieldRefineOptions refine;
   std::optional<double> eps;      // tolerance of the verification (default: the instance's eps)
   // Also start the near-field refinement (tdoa/refine.h) from the far-field solution, with each
-  // source placed this far from the receivers' centroid against its direction, and report that
-  // configuration first.
+  // source placed this far from the receivers' centroid against its direction (in TOA mode at
+  // the distance its offset implies), and report that configuration first.
   std::optional<double> near_field_distance;
 };
 
@@ -39,8 +39,9 @@ struct FarFieldCalibration {
 // readers can check this at read time: InstanceRequirements) or the options are invalid.
 FarFieldCalibration calibrate_far_field(const Instance& instance, const FarFieldCalibrationOptions& options = {});
 
-// The near-field configuration that a far-field solution suggests: source j at `distance` from
-// the receivers' centroid, against direction n_j, with the emission time that keeps C_j.
+// The near-field configuration that a far-field solution suggests: source j against direction n_j
+// from the receivers' centroid, at `distance` and with the emission time that keeps C_j (TDOA),
+// or, with known emission times (TOA), at the distance C_j implies.
 Configuration near_field_start(const Instance& instance, const Solution& far_field_solution, double distance);
 
 }  // namespace tdoa

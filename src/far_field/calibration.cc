@@ -71,10 +71,13 @@ Configuration near_field_start(const Instance& instance, const Solution& far_fie
   start.sources.resize(z.rows(), model.directions.cols());
   start.emission_times.resize(model.directions.cols());
   for (Eigen::Index j = 0; j < model.directions.cols(); ++j) {
-    start.sources.col(j) = centre - distance * model.directions.col(j);
-    // |z - S_j| ~ distance + (z - centre) . n_j, and c t = c u_j + |z - S_j| = z . n_j + C_j.
-    start.emission_times(j) =
-        instance.mode == Mode::kToa ? 0.0 : (model.offsets(j) - distance + centre.dot(model.directions.col(j))) / c;
+    // |z - S_j| ~ R_j + (z - centre) . n_j, and c t = c u_j + |z - S_j| = z . n_j + C_j. With
+    // known emission times (TOA, u_j = 0) that fixes R_j = C_j + centre . n_j; otherwise it
+    // fixes only c u_j + R_j, and R_j = distance.
+    const double implied = model.offsets(j) + centre.dot(model.directions.col(j));
+    const double range = instance.mode == Mode::kToa && implied > 0 ? implied : distance;
+    start.sources.col(j) = centre - range * model.directions.col(j);
+    start.emission_times(j) = instance.mode == Mode::kToa ? 0.0 : (implied - range) / c;
   }
   return start;
 }

@@ -240,6 +240,14 @@ FarFieldReport solve_far_field(const Eigen::MatrixXd& distances, const FarFieldO
     report.status = FarFieldStatus::kFittedMetric;
     report.message = "B is not positive definite: A fitted to |A n~_j| = 1 by least squares";
   }
+  // The far-field model has rank dim; much more than rounding beyond it means a higher
+  // dimension, or sources too close for the model.
+  if (report.singular_values.size() > dim && report.singular_values(dim) > 1e-2 * largest) {
+    report.message += "; but singular value " + std::to_string(dim + 1) + " is " +
+                      std::to_string(report.singular_values(dim) / largest) +
+                      " of the largest: sources too close for the far-field model" +
+                      (dim == 2 ? ", or receivers or sources not in a plane (is the instance 3-D?)" : "");
+  }
   FarFieldSolution solution;
   solution.directions = unit_directions(*factor, scaled);
   solution.positions = positions_given_directions(reduced, solution.directions);

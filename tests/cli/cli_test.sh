@@ -131,6 +131,10 @@ awk -F, 'BEGIN { OFS = "," } $1 == "s3" { $3 = "" } { print }' "$data/far-field.
 expect 3 "ff_missing.csv:11:[0-9]+: signal 's3' is not heard by receiver 'r2'; the far-field factorization needs every receiver" -- "$tdoa" farfield "$work/ff_missing.csv" -o "$work/ffm.json"
 expect_absent "$work/ffm.json"
 expect 2 "refine" -- "$tdoa" farfield "$data/far-field.csv" --refine newton
+# The plane: 3 receivers and 3 signals are its minimal case.
+expect 0 "wrote" -- "$tdoa" simulate --setup far-field --dim 2 -n 3 -m 3 --distance 1e6 -o "$work/ff2"
+expect 0 "^status SOLVED: minimal case solved" -- "$tdoa" farfield "$work/ff2.csv" --refine none -o "$work/ff2.json"
+expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/ff2.json" "$work/ff2.truth.json" --max-error 1e-5
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
