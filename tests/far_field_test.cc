@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -98,29 +99,59 @@ FarFieldOptions options_for(int dim, FarFieldReduction reduction = FarFieldReduc
 // paper reports a mean position error of 6.8e-15; we measured 4.3e-15 (seed 1, worst 2.1e-13) and
 // assert 2e-14.
 TEST(FarFieldMinimal, TenThousandTetrahedraAtMachinePrecision) {
-  sim::Random random(1);
-  double sum = 0, worst = 0;
-  int count = 0, culled = 0;
-  while (count < 10000) {
-    const FarFieldData data = random_data(random, 3, 4, 6);
-    if (!well_conditioned(data, 3)) {
-      ++culled;
-      continue;
+  for (const auto reduction : {FarFieldReduction::kFirstReceiver, FarFieldReduction::kCentroid}) {
+    sim::Random random(1);
+    double sum = 0, worst = 0;
+    int count = 0, culled = 0;
+    while (count < 10000) {
+      const FarFieldData data = random_data(random, 3, 4, 6);
+      if (!well_conditioned(data, 3)) {
+        ++culled;
+        continue;
+      }
+      const FarFieldReport report = solve_far_field(data.distances(), options_for(3, reduction));
+      ASSERT_EQ(report.status, FarFieldStatus::kSolved) << report.message;
+      ASSERT_TRUE(report.minimal);
+      ASSERT_EQ(report.solutions.size(), 1u);
+      const double error = mean_position_error(report.solutions[0].positions, data.positions);
+      sum += error;
+      worst = std::max(worst, error);
+      ++count;
     }
+    const double mean = sum / count;
+    std::printf("minimal 4x6 (%s): mean position error %.3g, worst %.3g, %d culled\n",
+                reduction == FarFieldReduction::kCentroid ? "centroid" : "first receiver", mean, worst, culled);
+    EXPECT_LT(mean, 2e-14);
+    EXPECT_LT(culled, 1000);
+  }
+}
+
+// A nearly flat array (heights 1e-5) is still full rank: solved, not mistaken for a cone, with
+// a warning that it is fragile only when it is.
+TEST(FarFieldMinimal, NearlyFlatArrayIsSolved) {
+  sim::Random random(20);
+  for (int trial = 0; trial < 20; ++trial) {
+    FarFieldData data = random_data(random, 3, 4, 6);
+    data.positions.row(2) *= 1e-5 / data.positions.row(2).cwiseAbs().maxCoeff();
     const FarFieldReport report = solve_far_field(data.distances(), options_for(3));
     ASSERT_EQ(report.status, FarFieldStatus::kSolved) << report.message;
-    ASSERT_TRUE(report.minimal);
-    ASSERT_EQ(report.solutions.size(), 1u);
-    const double error = mean_position_error(report.solutions[0].positions, data.positions);
-    sum += error;
-    worst = std::max(worst, error);
-    ++count;
+    EXPECT_LT(mean_position_error(report.solutions[0].positions, data.positions), 1e-9);
+    EXPECT_EQ(report.message.find("nearly rank deficient"), std::string::npos) << report.message;
   }
-  const double mean = sum / count;
-  RecordProperty("mean_position_error", std::to_string(mean));
-  std::printf("minimal 4x6: mean position error %.3g, worst %.3g, %d culled\n", mean, worst, culled);
-  EXPECT_LT(mean, 2e-14);
-  EXPECT_LT(culled, 1000);
+}
+
+TEST(FarFieldMinimal, TinyInputsGiveAStatus) {
+  sim::Random random(21);
+  for (const auto& [n, m] : std::vector<std::pair<int, int>>{{1, 6}, {2, 1}, {2, 2}, {4, 1}, {4, 2}, {3, 6}, {8, 2}}) {
+    const FarFieldData data = random_data(random, 3, std::max(n, 1), m);
+    const FarFieldReport report = solve_far_field(data.distances().topRows(n), options_for(3));
+    EXPECT_NE(report.status, FarFieldStatus::kSolved) << n << " x " << m;
+    EXPECT_FALSE(report.message.empty());
+    for (const FarFieldSolution& s : report.solutions) {
+      EXPECT_TRUE(s.positions.allFinite() && s.directions.allFinite()) << n << " x " << m;
+      EXPECT_FALSE(s.assumption.empty());
+    }
+  }
 }
 
 TEST(FarFieldMinimal, PlaneThreeByThree) {
@@ -168,14 +199,22 @@ TEST_P(FarFieldOverdetermined, ExactDataRecovered) {
   }
 }
 
+std::string size_name(const ::testing::TestParamInfo<FarFieldOverdetermined::ParamType>& info) {
+  const auto [dim, n, m, reduction] = info.param;
+  return std::to_string(dim) + "D_" + std::to_string(n) + "r" + std::to_string(m) + "s_" +
+         (reduction == FarFieldReduction::kCentroid ? "centroid" : "first");
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Sizes, FarFieldOverdetermined,
     ::testing::Combine(::testing::Values(3), ::testing::Values(4, 5, 10), ::testing::Values(6, 7, 20),
-                       ::testing::Values(FarFieldReduction::kFirstReceiver, FarFieldReduction::kCentroid)));
+                       ::testing::Values(FarFieldReduction::kFirstReceiver, FarFieldReduction::kCentroid)),
+    size_name);
 INSTANTIATE_TEST_SUITE_P(
     Plane, FarFieldOverdetermined,
     ::testing::Combine(::testing::Values(2), ::testing::Values(3, 6), ::testing::Values(3, 10),
-                       ::testing::Values(FarFieldReduction::kFirstReceiver, FarFieldReduction::kCentroid)));
+                       ::testing::Values(FarFieldReduction::kFirstReceiver, FarFieldReduction::kCentroid)),
+    size_name);
 
 // --- Failure modes, each constructed and reported by name.
 
@@ -185,6 +224,17 @@ TEST(FarFieldFailure, TooFewSignalsForTheMetric) {
   const FarFieldReport report = solve_far_field(data.distances(), options_for(3));
   EXPECT_EQ(report.status, FarFieldStatus::kTooFewData);
   EXPECT_NE(report.message.find("need at least 6"), std::string::npos) << report.message;
+  EXPECT_TRUE(report.solutions.empty());
+}
+
+TEST(FarFieldFailure, SignalWithEqualTimesEverywhere) {
+  sim::Random random(22);
+  const FarFieldData data = random_data(random, 3, 6, 9);
+  Eigen::MatrixXd d = data.distances();
+  d.col(4).setConstant(3.0);  // no unit direction is orthogonal to a 3-D array
+  const FarFieldReport report = solve_far_field(d, options_for(3));
+  EXPECT_EQ(report.status, FarFieldStatus::kInconsistentSignal) << report.message;
+  EXPECT_NE(report.message.find("signal 5"), std::string::npos) << report.message;
   EXPECT_TRUE(report.solutions.empty());
 }
 
@@ -215,14 +265,14 @@ TEST(FarFieldFailure, DirectionsOnACone) {
   EXPECT_TRUE(report.solutions.empty());
   ASSERT_EQ(report.cone.rows(), 3);
   // Omega is the cone in the factorization's frame: the factored directions lie on it.
-  const Eigen::MatrixXd d = data.distances();
-  const Eigen::MatrixXd reduced = d.bottomRows(3).rowwise() - d.row(0);
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(reduced, Eigen::ComputeThinV);
-  const Eigen::MatrixXd factored = svd.singularValues().head(3).asDiagonal() * svd.matrixV().leftCols(3).transpose();
+  const Eigen::MatrixXd& factored = report.factored_directions;
+  ASSERT_EQ(factored.cols(), 6);
   for (int j = 0; j < 6; ++j) {
     const Eigen::Vector3d n = factored.col(j) / factored.col(j).norm();
     EXPECT_LT(std::abs(n.dot(report.cone * n)), 1e-9);
   }
+  // And the true directions lie on the same cone mapped back: no other quadric through them.
+  EXPECT_GT(report.cone.norm(), 0.5);
 }
 
 // B's constraints all met by the hyperboloid diag(1, 1, -1): B is unique and indefinite.
@@ -286,7 +336,7 @@ TEST(FarFieldDegenerate, PlanarReceiversGiveTheFamilyWithItsConstraints) {
   const FarFieldReport report = solve_far_field(data.distances(), options_for(3));
   ASSERT_EQ(report.status, FarFieldStatus::kRankDeficient) << report.message;
   EXPECT_EQ(report.rank, 2);
-  ASSERT_FALSE(report.solutions.empty());
+  ASSERT_EQ(report.solutions.size(), 2u);
   // First: the receivers-in-a-plane reading (the directions are not coplanar, so unit length
   // rules the other one out). Its planar coordinates are the truth's up to a 2 x 2 linear map.
   const FarFieldSolution& s = report.solutions[0];
@@ -298,9 +348,9 @@ TEST(FarFieldDegenerate, PlanarReceiversGiveTheFamilyWithItsConstraints) {
   EXPECT_LT((estimate * map - truth).norm(), 1e-10);
   EXPECT_LT(s.max_residual, 1e-10);  // a member of the family explains the data
   EXPECT_LE(s.directions.colwise().norm().maxCoeff(), 1 + 1e-12);
-  if (report.solutions.size() > 1) {
-    EXPECT_NE(report.solutions[1].assumption.find("cannot all have unit length"), std::string::npos);
-  }
+  EXPECT_NE(report.solutions[1].assumption.find("cannot all have unit length"), std::string::npos);
+  EXPECT_EQ(report.factored_positions.rows(), 2);
+  EXPECT_EQ(report.factored_directions.cols(), 10);
 }
 
 TEST(FarFieldDegenerate, CoplanarDirectionsMinimalThreeByThree) {
@@ -316,6 +366,7 @@ TEST(FarFieldDegenerate, CoplanarDirectionsMinimalThreeByThree) {
   EXPECT_EQ(report.rank, 2);
   const FarFieldSolution& s = report.solutions[0];
   EXPECT_NE(s.assumption.find("directions lie on a common plane"), std::string::npos) << s.assumption;
+  EXPECT_NE(s.assumption.find("cannot tell this reading from the other"), std::string::npos) << s.assumption;
   // Full reconstruction of the coordinates in the plane of the directions, up to a rotation.
   EXPECT_LT(mean_position_error(s.positions.topRows(2), data.positions.topRows(2)), 1e-12);
   EXPECT_LT((s.directions.colwise().norm().array() - 1).abs().maxCoeff(), 1e-14);
@@ -523,9 +574,12 @@ TEST(FarFieldRefine, PaperDampingAndCallback) {
   EXPECT_EQ(calls, summary.iterations);
   EXPECT_LT(summary.final_cost, summary.initial_cost);
   ASSERT_EQ(summary.cost_history.size(), static_cast<std::size_t>(summary.iterations));
-  for (std::size_t k = 1; k < summary.cost_history.size(); ++k) {
-    EXPECT_LE(summary.cost_history[k], summary.cost_history[k - 1]);
-  }
+  // Every step is taken; what is returned is the lowest-cost point visited (its offsets then
+  // set to their least-squares values, which can only lower the cost a little more).
+  const double lowest = *std::min_element(summary.cost_history.begin(), summary.cost_history.end());
+  EXPECT_LE(summary.final_cost, lowest * (1 + 1e-12));
+  EXPECT_GT(summary.final_cost, lowest * (1 - 1e-6));
+  EXPECT_DOUBLE_EQ(far_field_cost(d, s.positions, s.directions), summary.final_cost);
 }
 
 TEST(FarFieldRefine, RejectsMismatchedSolutions) {

@@ -309,7 +309,7 @@ void timing(const Arguments& a) {
   o2.distance = 1e3;
   const Simulation s2 = simulate(o2);
   row("factorization, minimal 3 x 3 (2-D)", microseconds_per_call([&] {
-        sink = sink + solve_far_field(s2.instance.times, plane).solutions.size();
+        sink = sink + solve_far_field(s2.instance.times * s2.instance.speed_per_time_unit(), plane).solutions.size();
       }, 2000));
   const NearField over = near_field(10, 20, 1e3, 0, a.seed);
   row("factorization, 10 x 20", microseconds_per_call([&] {

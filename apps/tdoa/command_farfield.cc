@@ -89,7 +89,7 @@ Run add_farfield_command(CLI::App& app) {
       ->check(CLI::Range(1e-300, 0.999))->capture_default_str();
   command->add_option("--near-field", a->near_field,
                       "Also refine the full near-field model from the far-field solution, sources placed this "
-                      "far away (length units); reported first")
+                      "far away (length units; in TOA mode each at the distance its offset implies); reported first")
       ->check(CLI::PositiveNumber);
 
   return [a] {

@@ -28,12 +28,16 @@ enum class FarFieldStatus {
                          // not unique (report.cone holds Omega)
   kNotPositiveDefinite,  // B is unique but not positive definite and the data admit no fit:
                          // no real far-field solution (noise, or sources too close)
-  kTooFewData,           // fewer than dim + 1 receivers or dim (dim + 1) / 2 signals
-  kInvalidInput,         // not finite, or the dimension is not 2 or 3
+  kInconsistentSignal,   // full rank, but a signal's offset-free distances are all equal, which
+                         // no unit direction explains
+  kTooFewData,           // full rank with fewer than dim (dim + 1) / 2 signals (B not
+                         // determined), or fewer than 2 receivers or 1 signal. Fewer than dim + 1
+                         // receivers (or dim signals) cannot have full rank: kRankDeficient
+  kInvalidInput,         // not finite, or invalid options
 };
 
 // "SOLVED", "FITTED_METRIC", "RANK_DEFICIENT", "DIRECTIONS_ON_CONE", "NOT_POSITIVE_DEFINITE",
-// "TOO_FEW_DATA", "INVALID_INPUT": the status strings of far-field result files.
+// "INCONSISTENT_SIGNAL", "TOO_FEW_DATA", "INVALID_INPUT": the status strings of result files.
 const char* to_string(FarFieldStatus status);
 
 // How the unknown offsets C_j are removed before factoring.
@@ -78,8 +82,14 @@ struct FarFieldReport {
   int rank = 0;                            // numerical rank of the reduced matrix
   Eigen::VectorXd singular_values;         // of the reduced matrix, largest first
   bool minimal = false;                    // exactly the minimal number of receivers and signals
-  Eigen::MatrixXd cone;                    // kDirectionsOnCone: Omega in the factorization's
-                                           // frame (n~_j^T Omega n~_j = 0 for every j)
+  // The factorization before the metric upgrade, with `rank` rows: every solution is
+  // n_j = A n~_j, z_i = A^-T z~_i for some A (so z_i . n_j = z~_i . n~_j); for rank-deficient
+  // data these are the families the solutions' notes describe.
+  Eigen::MatrixXd factored_directions;     // rank x m
+  Eigen::MatrixXd factored_positions;      // rank x n, receiver 1 at the origin
+  double cone_margin = 0;                  // smallest / largest singular value of B's constraints
+  Eigen::MatrixXd cone;                    // kDirectionsOnCone: Omega in the frame of
+                                           // factored_directions (n~_j^T Omega n~_j = 0)
   std::vector<FarFieldSolution> solutions; // best first; empty on failure
 
   bool ok() const { return status == FarFieldStatus::kSolved || status == FarFieldStatus::kFittedMetric; }

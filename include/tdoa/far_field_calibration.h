@@ -36,7 +36,8 @@ struct FarFieldCalibration {
 };
 
 // Throws std::invalid_argument when an entry is missing (the factorization needs them all; the
-// readers can check this at read time: InstanceRequirements) or the options are invalid.
+// readers can check this at read time: InstanceRequirements) or the options are invalid. Bad
+// data give a status (report.status), not an exception.
 FarFieldCalibration calibrate_far_field(const Instance& instance, const FarFieldCalibrationOptions& options = {});
 
 // The near-field configuration that a far-field solution suggests: source j against direction n_j

@@ -12,11 +12,12 @@ namespace tdoa {
 
 struct FarFieldRefineOptions {
   int max_iterations = 200;
-  // Stop when an accepted iteration lowers the cost by less than this fraction of it.
+  // Stop when an iteration changes the cost by less than this fraction of it.
   double tolerance = 1e-12;
-  // Levenberg-Marquardt: damping of (J^T J + lambda diag(J^T J)) delta = -J^T r. The paper uses
-  // lambda = 1 throughout; with adapt_lambda it is divided by 10 after a step that lowers the
-  // cost and multiplied by 10 (the step rejected) after one that does not.
+  // Levenberg-Marquardt: damping of (J^T J + lambda diag(J^T J)) delta = -J^T r. With
+  // adapt_lambda it is divided by 10 after a step that lowers the cost and multiplied by 10 (the
+  // step rejected) after one that does not. Without, it stays fixed and every step is taken, as
+  // the paper's Algorithm 3 (lambda = 1 throughout); the lowest-cost point is returned.
   double lambda = 1.0;
   bool adapt_lambda = true;
   // Called after every iteration (iteration 1, 2, ...) with the current solution; for studies

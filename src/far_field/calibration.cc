@@ -3,6 +3,8 @@
 #include <tdoa/refine.h>
 #include <tdoa/verify.h>
 
+#include <Eigen/SVD>
+
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -45,6 +47,11 @@ Solution to_solution(const Instance& instance, const FarFieldSolution& s, double
   solution.max_residual = report.max_residual;
   solution.verified = report.pass;
   return solution;
+}
+
+double inverse_condition(const Eigen::MatrixXd& directions) {
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(directions).singularValues();
+  return sigma(0) > 0 ? sigma(sigma.size() - 1) / sigma(0) : 0.0;
 }
 
 std::string refinement_text(FarFieldRefinement method, const FarFieldRefineSummary& summary) {
@@ -93,6 +100,7 @@ FarFieldCalibration calibrate_far_field(const Instance& instance, const FarField
   }
   FarFieldOptions factorization = options.factorization;
   factorization.dim = instance.dim;
+  if (const std::string error = factorization.validate(); !error.empty()) throw std::invalid_argument(error);
   const double c = instance.speed_per_time_unit();
   const Eigen::MatrixXd distances = c * instance.times;
   const double eps = options.eps.value_or(instance.eps.value_or(0.0));
@@ -106,6 +114,15 @@ FarFieldCalibration calibrate_far_field(const Instance& instance, const FarField
                          ? refine_far_field_alternating(distances, &solutions.front(), options.refine)
                          : refine_far_field_lm(distances, &solutions.front(), options.refine);
     message += "; " + refinement_text(options.refinement, *out.refinement);
+    // A lower cost can come from flattening the directions towards a plane while the positions
+    // stretch along its normal (large noise): the geometry is then worse, not better.
+    const double before = inverse_condition(out.report.solutions.front().directions);
+    const double after = inverse_condition(solutions.front().directions);
+    if (after < 0.1 * before && after < 0.05) {
+      message += "; but the refinement flattened the directions (smallest singular value " + std::to_string(after) +
+                 " of the largest, " + std::to_string(before) + " before): positions along their normal are poorly "
+                 "determined, compare with --refine none";
+    }
   }
 
   Result& result = out.result;

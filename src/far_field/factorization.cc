@@ -19,6 +19,7 @@ const char* to_string(FarFieldStatus status) {
     case FarFieldStatus::kRankDeficient: return "RANK_DEFICIENT";
     case FarFieldStatus::kDirectionsOnCone: return "DIRECTIONS_ON_CONE";
     case FarFieldStatus::kNotPositiveDefinite: return "NOT_POSITIVE_DEFINITE";
+    case FarFieldStatus::kInconsistentSignal: return "INCONSISTENT_SIGNAL";
     case FarFieldStatus::kTooFewData: return "TOO_FEW_DATA";
     case FarFieldStatus::kInvalidInput: return "INVALID_INPUT";
   }
@@ -43,6 +44,10 @@ void update_offsets_and_residuals(const Eigen::MatrixXd& distances, FarFieldSolu
 namespace {
 
 using far_field::symmetric_size;
+
+// Below this relative singular value (of the data, or of the constraints on B) a solution is
+// reported with a warning that it is poorly determined.
+constexpr double kFragile = 1e-6;
 
 std::string count_text(Eigen::Index count, const char* what) {
   return std::to_string(count) + " " + what + (count == 1 ? "" : "s");
@@ -81,18 +86,40 @@ Eigen::MatrixXd positions_given_directions(const Reduced& reduced, const Eigen::
   return positions;
 }
 
-// The directions of a metric factor A: columns of A N~, made unit length.
+// The directions of a metric factor A: columns of A N~, made unit length (a zero column, which
+// no unit direction explains, stays zero).
 Eigen::MatrixXd unit_directions(const Eigen::MatrixXd& factor, const Eigen::MatrixXd& scaled) {
   Eigen::MatrixXd directions = factor * scaled;
-  for (Eigen::Index j = 0; j < directions.cols(); ++j) directions.col(j).normalize();
+  for (Eigen::Index j = 0; j < directions.cols(); ++j) {
+    const double norm = directions.col(j).norm();
+    if (norm > 0) directions.col(j) /= norm;
+  }
   return directions;
 }
 
-// Columns of S_r V_r^T scaled to mean length 1 (the constraints are better conditioned so).
-Eigen::MatrixXd scaled_directions(const Eigen::JacobiSVD<Eigen::MatrixXd>& svd, int rank) {
-  Eigen::MatrixXd n = svd.singularValues().head(rank).asDiagonal() * svd.matrixV().leftCols(rank).transpose();
-  const double mean_length = n.colwise().norm().mean();
-  return n / mean_length;
+// The factored directions N~: the rows of V_r^T, scaled to mean column length 1. Any linear
+// image of the true directions would do; the orthonormal rows keep the constraints on B as well
+// conditioned as the directions themselves allow (S V^T would square the data's condition).
+struct Factored {
+  Eigen::MatrixXd directions;  // r x m
+  Eigen::MatrixXd positions;   // r x n, receiver 1 at the origin: reduced ~ Z~^T N~
+};
+
+Factored factor_data(const Reduced& reduced, const Eigen::JacobiSVD<Eigen::MatrixXd>& svd, int rank) {
+  Factored f;
+  f.directions = svd.matrixV().leftCols(rank).transpose();
+  const double mean_length = f.directions.colwise().norm().mean();
+  f.directions /= mean_length;
+  const Eigen::MatrixXd z =
+      (svd.matrixU().leftCols(rank) * svd.singularValues().head(rank).asDiagonal() * mean_length).transpose();
+  f.positions.resize(rank, reduced.data.rows() + (reduced.first_receiver ? 1 : 0));
+  if (reduced.first_receiver) {
+    f.positions.col(0).setZero();
+    f.positions.rightCols(z.cols()) = z;
+  } else {
+    f.positions = z.colwise() - Eigen::VectorXd(z.col(0));
+  }
+  return f;
 }
 
 Eigen::MatrixXd embed(const Eigen::MatrixXd& points, int dim) {
@@ -118,11 +145,15 @@ void analyse_rank_deficient(const Eigen::MatrixXd& distances, const Reduced& red
     report->message = "the data have rank 0: all receivers coincide or the signals carry no geometry";
     return;
   }
-  const Eigen::MatrixXd scaled = scaled_directions(svd, rank);
+  const Factored factored = factor_data(reduced, svd, rank);
+  report->factored_directions = factored.directions;
+  report->factored_positions = factored.positions;
+  const Eigen::MatrixXd& scaled = factored.directions;
+  const Eigen::Index m = distances.cols();
 
   std::optional<FarFieldSolution> directions_in_space;
   bool directions_consistent = false;
-  if (distances.cols() >= symmetric_size(rank)) {
+  if (m >= symmetric_size(rank)) {
     const far_field::MetricEstimate metric = far_field::estimate_metric(scaled, options.cone_tolerance);
     const std::optional<Eigen::MatrixXd> factor =
         metric.unique ? far_field::factor_metric(metric.metric) : std::nullopt;
@@ -134,11 +165,15 @@ void analyse_rank_deficient(const Eigen::MatrixXd& distances, const Reduced& red
       s.assumption = std::string("the directions lie on a common ") + space + " (the first " +
                      std::to_string(rank) + " axes): the receivers' coordinates there are determined up to a "
                      "rotation; their other coordinates are not observable (shown as 0)";
-      // With more signals than the metric's unknowns, unit length is a test of the assumption.
+      // With more signals than the metric's unknowns, unit length is a test of the assumption;
+      // with exactly as many it always passes.
       directions_consistent = metric.max_constraint_error <= 1e-6;
       if (!directions_consistent) {
         s.assumption += "; but the directions cannot all have unit length (error up to " +
                         std::to_string(metric.max_constraint_error) + ")";
+      } else if (m == symmetric_size(rank)) {
+        s.assumption += "; with exactly " + std::to_string(m) + " signals the data cannot tell this reading "
+                        "from the other one";
       }
       directions_in_space = std::move(s);
     }
@@ -163,6 +198,10 @@ void analyse_rank_deficient(const Eigen::MatrixXd& distances, const Reduced& red
       "every signal (n~_j the factored directions); shown for A = a I with the largest such a" +
       (rank == 1 ? " (a = 1/l, l = max_j |n~_j|)" : "") + "; the directions' components off the " + space +
       " follow up to their signs (shown >= 0)";
+  if (directions_in_space && directions_consistent && m == symmetric_size(rank)) {
+    receivers_in_space.assumption += "; with exactly " + std::to_string(m) +
+                                     " signals the data cannot tell this reading from the other one";
+  }
 
   if (directions_consistent) report->solutions.push_back(*directions_in_space);
   report->solutions.push_back(std::move(receivers_in_space));
@@ -207,6 +246,9 @@ FarFieldReport solve_far_field(const Eigen::MatrixXd& distances, const FarFieldO
     if (n < need_receivers) {
       report.message += " (with " + count_text(n, "receiver") + " the rank cannot exceed " + std::to_string(n - 1) + ")";
     }
+    if (m < dim) {
+      report.message += " (with " + count_text(m, "signal") + " the rank cannot exceed " + std::to_string(m) + ")";
+    }
     return report;
   }
   if (m < need_signals) {
@@ -217,12 +259,26 @@ FarFieldReport solve_far_field(const Eigen::MatrixXd& distances, const FarFieldO
     return report;
   }
 
-  const Eigen::MatrixXd scaled = scaled_directions(svd, dim);
+  const Factored factored = factor_data(reduced, svd, dim);
+  report.factored_directions = factored.directions;
+  report.factored_positions = factored.positions;
+  const Eigen::MatrixXd& scaled = factored.directions;
+  const Eigen::VectorXd lengths = scaled.colwise().norm().transpose();
+  for (Eigen::Index j = 0; j < m; ++j) {
+    if (lengths(j) <= 1e-12 * lengths.maxCoeff()) {
+      report.status = FarFieldStatus::kInconsistentSignal;
+      report.message = "signal " + std::to_string(j + 1) + " has the same offset-free distance to every receiver, "
+                       "which no unit direction explains while the receivers span " + std::to_string(dim) + "-D";
+      return report;
+    }
+  }
   const far_field::MetricEstimate metric = far_field::estimate_metric(scaled, options.cone_tolerance);
+  report.cone_margin = metric.relative_singular;
   if (!metric.unique) {
     report.status = FarFieldStatus::kDirectionsOnCone;
     report.cone = metric.cone;
-    report.message = "the directions lie on a common cone n^T Omega n = 0 (relative singular value " +
+    report.message = std::string("the directions lie on a common ") +
+                     (dim == 2 ? "pair of lines" : "quadric cone") + " n^T Omega n = 0 (relative singular value " +
                      std::to_string(metric.relative_singular) + "), so the metric is not unique";
     return report;
   }
@@ -239,6 +295,16 @@ FarFieldReport solve_far_field(const Eigen::MatrixXd& distances, const FarFieldO
     factor = far_field::fit_metric_factor(scaled, metric.metric);
     report.status = FarFieldStatus::kFittedMetric;
     report.message = "B is not positive definite: A fitted to |A n~_j| = 1 by least squares";
+  }
+  // Near the degenerate cases the answer is fragile: say so.
+  const double rank_margin = report.singular_values(dim - 1) / largest;
+  if (rank_margin < kFragile) {
+    report.message += "; nearly rank deficient (singular value " + std::to_string(dim) + " is " +
+                      std::to_string(rank_margin) + " of the largest): positions poorly determined";
+  }
+  if (metric.relative_singular < kFragile) {
+    report.message += "; directions nearly on a cone (relative singular value " +
+                      std::to_string(metric.relative_singular) + "): positions poorly determined";
   }
   // The far-field model has rank dim; much more than rounding beyond it means a higher
   // dimension, or sources too close for the model.

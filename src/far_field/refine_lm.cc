@@ -4,6 +4,7 @@
 #include <tdoa/far_field_refine.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace tdoa {
 
@@ -16,28 +17,42 @@ FarFieldRefineSummary refine_far_field_lm(const Eigen::MatrixXd& distances, FarF
   FarFieldRefineSummary summary;
   double cost = cost_of(state);
   summary.initial_cost = cost;
+  far_field::State best = state;
+  double best_cost = cost;
   double lambda = options.lambda;
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
-    bool accepted = false;
-    double decrease = 0;
     const far_field::NormalEquations equations = far_field::normal_equations(distances, state);
-    while (true) {
-      const far_field::State candidate = far_field::retract(state, far_field::damped_step(equations, lambda));
-      const double candidate_cost = cost_of(candidate);
-      if (candidate_cost < cost) {
-        decrease = cost - candidate_cost;
-        state = candidate;
-        cost = candidate_cost;
-        accepted = true;
-        if (options.adapt_lambda) lambda = std::max(lambda / 10, 1e-15);
+    double change = 0;
+    bool moved = false;
+    if (options.adapt_lambda) {
+      // Classic Levenberg-Marquardt: only a step that lowers the cost is taken.
+      while (lambda <= 1e12) {
+        const far_field::State candidate = far_field::retract(state, far_field::damped_step(equations, lambda));
+        const double candidate_cost = cost_of(candidate);
+        if (candidate_cost < cost) {
+          change = cost - candidate_cost;
+          state = candidate;
+          cost = candidate_cost;
+          moved = true;
+          lambda = std::max(lambda / 10, 1e-10);
+          break;
+        }
+        lambda *= 10;
+      }
+      if (!moved) {  // no step lowers the cost: a minimum to working precision
+        summary.converged = true;
         break;
       }
-      if (!options.adapt_lambda || lambda > 1e12) break;
-      lambda *= 10;
+    } else {
+      // The paper's Algorithm 3: lambda fixed, every step taken; the best point is kept.
+      state = far_field::retract(state, far_field::damped_step(equations, lambda));
+      const double next = cost_of(state);
+      change = std::abs(cost - next);
+      cost = next;
     }
-    if (!accepted) {  // no step lowers the cost: a minimum to working precision
-      summary.converged = true;
-      break;
+    if (cost < best_cost) {
+      best = state;
+      best_cost = cost;
     }
     summary.iterations = iteration;
     summary.cost_history.push_back(cost);
@@ -48,11 +63,12 @@ FarFieldRefineSummary refine_far_field_lm(const Eigen::MatrixXd& distances, FarF
       update_offsets_and_residuals(distances, &current);
       if (!options.callback(iteration, current)) break;
     }
-    if (decrease <= options.tolerance * cost) {
+    if (change <= options.tolerance * cost) {
       summary.converged = true;
       break;
     }
   }
+  state = best;
   solution->positions = state.positions;
   solution->directions = state.directions;
   update_offsets_and_residuals(distances, solution);
