@@ -29,6 +29,12 @@ add_library(tdoa
   far_field/refine_lm.cc
   far_field/refine_alternating.cc
   far_field/calibration.cc
+  minimal/offset_polynomial.cc
+  minimal/rank_constraints.cc
+  minimal/lower_dimension_toa.cc
+  minimal/linearized_offset_solver.cc
+  minimal/plane_receivers_space_senders_7r4s.cc
+  minimal/plane_receivers_space_senders_6r5s.cc
 )
 # Interval arithmetic switches the rounding mode: the compiler must not fold across it.
 set_source_files_properties(search/band_certificate.cc PROPERTIES COMPILE_OPTIONS "-frounding-math")

@@ -16,6 +16,7 @@ add_executable(tdoa_tests
   refine_test.cc
   far_field_test.cc
   far_field_calibration_test.cc
+  minimal_test.cc
 )
 # Tests may reach the library's internal helpers (src/) as well as its public API.
 target_include_directories(tdoa_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -10,6 +10,7 @@
 #include <tdoa/far_field_refine.h>
 #include <tdoa/instance.h>
 #include <tdoa/instance_io.h>
+#include <tdoa/minimal.h>
 #include <tdoa/result.h>
 #include <tdoa/refine.h>
 #include <tdoa/result_io.h>

@@ -1,0 +1,41 @@
+// Minimal TDOA solvers for receivers and senders whose spans differ in dimension (Ask, Kuang &
+// Astrom, "A unifying approach to minimal problems in collinear and planar TDOA sensor network
+// self-calibration"). Convention: f_ij = |r_i - s_j| + o_j for receiver i and sender j, with f
+// a distance (speed times arrival time) and o_j the unknown offset of sender j.
+//
+// Each solver is a free function named after its case: where the receivers and the senders lie
+// and how many there are. It writes every real solution it finds to `solutions` (best first) and
+// returns their number; bad or degenerate input returns 0 and, if `reason` is given, says why.
+// docs/MINIMAL.md lists the cases and their status.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace tdoa {
+
+struct MinimalSolution {
+  // The gauge: receivers in the plane z = 0 (on the x-axis when collinear), receiver 1 at the
+  // origin, receiver 2 on the positive x-axis, receiver 3 at y >= 0. A sender's distance from
+  // the receivers' plane is known, its side is not: heights are given >= 0.
+  Eigen::MatrixXd receivers;  // 3 x k
+  Eigen::MatrixXd senders;    // 3 x n
+  Eigen::VectorXd offsets;    // n, units of f
+  double max_residual = 0;    // max_ij |f_ij - |r_i - s_j| - o_j|, units of f
+};
+
+// Receivers in a plane, senders in space, 7 receivers and 4 senders: the offsets follow from
+// the 20 cubic rank constraints treated as linear in their 20 monomials (one solution), then
+// the planar TOA problem is solved linearly.
+int tdoa_plane_receivers_space_senders_7r4s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
+                                            std::string* reason = nullptr);
+
+// Receivers in a plane, senders in space, 6 receivers and 5 senders: 40 rank constraints, 6 of
+// them independent, on 5 offsets; treated as linear in their 32 monomials they determine the
+// offsets uniquely (the paper instead solves a minimal subset, with 10 solutions).
+int tdoa_plane_receivers_space_senders_6r5s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
+                                            std::string* reason = nullptr);
+
+}  // namespace tdoa

@@ -1,0 +1,61 @@
+#include "minimal/linearized_offset_solver.h"
+
+#include "minimal/lower_dimension_toa.h"
+#include "minimal/rank_constraints.h"
+
+#include <cmath>
+
+namespace tdoa::minimal {
+namespace {
+
+int fail(std::string* reason, const std::string& why) {
+  if (reason) *reason = why;
+  return 0;
+}
+
+}  // namespace
+
+int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, int receivers, int senders,
+                                  std::vector<MinimalSolution>* solutions, std::string* reason) {
+  solutions->clear();
+  if (f.rows() != receivers || f.cols() != senders) {
+    return fail(reason, "expected " + std::to_string(receivers) + " receivers x " + std::to_string(senders) +
+                            " senders, got " + std::to_string(f.rows()) + " x " + std::to_string(f.cols()));
+  }
+  if (!f.allFinite()) return fail(reason, "the measurements must be finite");
+  // Work at unit scale: the monomials of a cubic constraint mix powers of the data.
+  const double scale = f.cwiseAbs().maxCoeff();
+  if (!(scale > 0)) return fail(reason, "all measurements are zero");
+  const Eigen::MatrixXd g = f / scale;
+
+  const LinearizedOffsets offsets = solve_offsets_linearized(rank_constraints(g, low), static_cast<int>(senders));
+  if (!offsets.unique) return fail(reason, "offsets not determined: " + offsets.reason);
+
+  const Eigen::MatrixXd d = g.rowwise() - offsets.offsets.transpose();
+  if (d.minCoeff() < -1e-8) return fail(reason, "the offsets imply a negative distance: no real solution");
+  const LowerDimensionToa toa = solve_lower_dimension_toa(d.cwiseMax(0.0), low);
+  if (!toa.ok) return fail(reason, toa.reason);
+
+  MinimalSolution s;
+  s.receivers = Eigen::MatrixXd::Zero(3, receivers);
+  s.receivers.topRows(low) = scale * toa.receivers;
+  s.senders = Eigen::MatrixXd::Zero(3, senders);
+  s.senders.topRows(low + 1) = scale * toa.senders;
+  s.offsets = scale * offsets.offsets;
+  for (Eigen::Index i = 0; i < f.rows(); ++i) {
+    for (Eigen::Index j = 0; j < f.cols(); ++j) {
+      const double r = f(i, j) - (s.receivers.col(i) - s.senders.col(j)).norm() - s.offsets(j);
+      s.max_residual = std::max(s.max_residual, std::abs(r));
+    }
+  }
+  // A solution that does not reproduce the data is degenerate input, not an answer.
+  if (!(s.max_residual <= 1e-6 * scale)) {
+    return fail(reason, "the reconstruction does not reproduce the data (max residual " +
+                            std::to_string(s.max_residual / scale) + " of the largest measurement): the input is "
+                            "degenerate or does not fit this case");
+  }
+  solutions->push_back(std::move(s));
+  return 1;
+}
+
+}  // namespace tdoa::minimal

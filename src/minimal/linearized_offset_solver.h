@@ -1,0 +1,13 @@
+// The shape shared by the solvers whose rank constraints determine the offsets linearly:
+// constraints -> offsets -> distances -> the lower-dimension TOA step -> checked solution.
+#pragma once
+
+#include <tdoa/minimal.h>
+
+namespace tdoa::minimal {
+
+// Receivers span `low` dimensions, senders `low + 1`; f is k x n. Returns 0 or 1.
+int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, int receivers, int senders,
+                                  std::vector<MinimalSolution>* solutions, std::string* reason);
+
+}  // namespace tdoa::minimal

@@ -1,0 +1,172 @@
+// Minimal solvers for receivers and senders of different dimension (Ask, Kuang & Astrom),
+// on the paper's section 6.1 data: sensors in [0, 1]^3 meeting each case's dimensions.
+#include "minimal/rank_constraints.h"
+#include "simulate/random.h"
+
+#include <tdoa/compare.h>
+#include <tdoa/minimal.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+namespace tdoa {
+namespace {
+
+struct Truth {
+  Eigen::MatrixXd receivers, senders;  // 3 x k, 3 x n
+  Eigen::VectorXd offsets;
+  Eigen::MatrixXd measurements() const {
+    Eigen::MatrixXd f(receivers.cols(), senders.cols());
+    for (Eigen::Index i = 0; i < f.rows(); ++i) {
+      for (Eigen::Index j = 0; j < f.cols(); ++j) f(i, j) = (receivers.col(i) - senders.col(j)).norm() + offsets(j);
+    }
+    return f;
+  }
+};
+
+// Receivers uniform in the unit square (z = 0), senders in the unit cube (or square).
+Truth plane_and_space(sim::Random& random, int k, int n, bool senders_in_plane = false) {
+  Truth t;
+  t.receivers = Eigen::MatrixXd::Zero(3, k);
+  for (int i = 0; i < k; ++i) t.receivers.col(i).head(2) = random.in_box(Eigen::VectorXd::Ones(2));
+  t.senders.resize(3, n);
+  t.offsets.resize(n);
+  for (int j = 0; j < n; ++j) {
+    t.senders.col(j) = random.in_box(Eigen::VectorXd::Ones(3));
+    if (senders_in_plane) t.senders(2, j) = 0;
+    t.offsets(j) = random.uniform(-1, 1);
+  }
+  return t;
+}
+
+// Errors after the best Euclidean map of the plane (mirror allowed); a sender's height only up
+// to its sign.
+struct Errors {
+  double receivers = 0, senders = 0, offsets = 0;
+};
+
+Errors errors_of(const MinimalSolution& s, const Truth& t) {
+  const RigidTransform map = best_rigid_transform(s.receivers.topRows(2), t.receivers.topRows(2));
+  Errors e;
+  e.receivers = ((map.rotation * s.receivers.topRows(2)).colwise() + map.translation - t.receivers.topRows(2))
+                    .colwise().norm().maxCoeff();
+  for (Eigen::Index j = 0; j < t.senders.cols(); ++j) {
+    const Eigen::Vector2d xy = map.rotation * s.senders.col(j).head(2) + map.translation;
+    const double dz = std::abs(s.senders(2, j)) - std::abs(t.senders(2, j));
+    e.senders = std::max(e.senders, std::hypot((xy - Eigen::Vector2d(t.senders.col(j).head(2))).norm(), dz));
+  }
+  e.offsets = (s.offsets - t.offsets).cwiseAbs().maxCoeff();
+  return e;
+}
+
+using Solver = std::function<int(const Eigen::MatrixXd&, std::vector<MinimalSolution>*, std::string*)>;
+
+struct Case {
+  const char* name;
+  int receivers, senders;
+  Solver solver;
+};
+
+class LinearizedOffsetCases : public ::testing::TestWithParam<Case> {};
+
+TEST_P(LinearizedOffsetCases, RecoverRandomInstances) {
+  const Case& c = GetParam();
+  sim::Random random(static_cast<std::uint64_t>(10 * c.receivers + c.senders));
+  double worst = 0;
+  int solved = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Truth truth = plane_and_space(random, c.receivers, c.senders);
+    std::vector<MinimalSolution> solutions;
+    std::string reason;
+    const int count = c.solver(truth.measurements(), &solutions, &reason);
+    ASSERT_EQ(count, static_cast<int>(solutions.size()));
+    // The table's count for these cases, by the linearized constraints: exactly one solution.
+    ASSERT_EQ(count, 1) << "trial " << trial << ": " << reason;
+    ++solved;
+    EXPECT_LT(solutions[0].max_residual, 1e-8);
+    const Errors e = errors_of(solutions[0], truth);
+    worst = std::max({worst, e.receivers, e.senders, e.offsets});
+    // The gauge.
+    EXPECT_LT(solutions[0].receivers.col(0).norm(), 1e-12);
+    EXPECT_LT(std::abs(solutions[0].receivers(1, 1)), 1e-12);
+    EXPECT_GE(solutions[0].receivers(0, 1), 0);
+    EXPECT_EQ(solutions[0].receivers.row(2).norm(), 0);
+  }
+  std::printf("%s: %d of 200 solved, worst error %.3g\n", c.name, solved, worst);
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST_P(LinearizedOffsetCases, SendersInTheReceiversPlane) {
+  const Case& c = GetParam();
+  sim::Random random(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Truth truth = plane_and_space(random, c.receivers, c.senders, true);
+    std::vector<MinimalSolution> solutions;
+    std::string reason;
+    ASSERT_EQ(c.solver(truth.measurements(), &solutions, &reason), 1) << reason;
+    const Errors e = errors_of(solutions[0], truth);
+    EXPECT_LT(std::max({e.receivers, e.senders, e.offsets}), 1e-5);
+  }
+}
+
+// Degenerate input: a clear reason, never a solution that does not reproduce the data.
+TEST_P(LinearizedOffsetCases, DegenerateInputGivesAReasonNotGarbage) {
+  const Case& c = GetParam();
+  sim::Random random(8);
+  Truth collinear = plane_and_space(random, c.receivers, c.senders);
+  for (int i = 0; i < c.receivers; ++i) collinear.receivers.col(i) << 0.1 * i, 0.05 * i, 0;
+  Truth repeated = plane_and_space(random, c.receivers, c.senders);
+  repeated.receivers.col(2) = repeated.receivers.col(1);
+  Truth one_sender_twice = plane_and_space(random, c.receivers, c.senders);
+  one_sender_twice.senders.col(1) = one_sender_twice.senders.col(0);
+  for (const Truth* t : {&collinear, &repeated, &one_sender_twice}) {
+    const Eigen::MatrixXd f = t->measurements();
+    std::vector<MinimalSolution> solutions;
+    std::string reason;
+    const int count = c.solver(f, &solutions, &reason);
+    if (count == 0) {
+      EXPECT_FALSE(reason.empty());
+    }
+    for (const MinimalSolution& s : solutions) EXPECT_LT(s.max_residual, 1e-6);
+  }
+  std::vector<MinimalSolution> solutions;
+  std::string reason;
+  EXPECT_EQ(c.solver(Eigen::MatrixXd::Ones(c.receivers, c.senders + 1), &solutions, &reason), 0);
+  EXPECT_NE(reason.find("expected"), std::string::npos) << reason;
+  Eigen::MatrixXd nan = Eigen::MatrixXd::Ones(c.receivers, c.senders);
+  nan(1, 1) = std::nan("");
+  EXPECT_EQ(c.solver(nan, &solutions, &reason), 0);
+  EXPECT_NE(reason.find("finite"), std::string::npos) << reason;
+}
+
+std::string case_name(const ::testing::TestParamInfo<Case>& param) {
+  return std::to_string(param.param.receivers) + "r" + std::to_string(param.param.senders) + "s";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    PlaneReceiversSpaceSenders, LinearizedOffsetCases,
+    ::testing::Values(Case{"tdoa_plane_receivers_space_senders_7r4s", 7, 4, tdoa_plane_receivers_space_senders_7r4s},
+                      Case{"tdoa_plane_receivers_space_senders_6r5s", 6, 5, tdoa_plane_receivers_space_senders_6r5s}),
+    case_name);
+
+// The rank constraints vanish at the true offsets, and their count is the paper's N_c.
+TEST(RankConstraints, VanishAtTheTruth) {
+  sim::Random random(9);
+  const Truth t = plane_and_space(random, 7, 4);
+  const auto constraints = minimal::rank_constraints(t.measurements(), 2);
+  EXPECT_EQ(constraints.size(), 20u);  // C(6, 3) C(3, 3)
+  for (const auto& p : constraints) {
+    EXPECT_EQ(p.degree(), 3);
+    EXPECT_LT(std::abs(p.evaluate(t.offsets)), 1e-10);
+  }
+  Eigen::VectorXd wrong = t.offsets;
+  wrong(2) += 0.1;
+  double largest = 0;
+  for (const auto& p : constraints) largest = std::max(largest, std::abs(p.evaluate(wrong)));
+  EXPECT_GT(largest, 1e-4);
+}
+
+}  // namespace
+}  // namespace tdoa
