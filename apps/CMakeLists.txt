@@ -7,6 +7,7 @@ add_executable(tdoa_cli
   tdoa/command_compare.cc
   tdoa/command_solve.cc
   tdoa/command_farfield.cc
+  tdoa/command_minimal.cc
   tdoa/report.cc
 )
 set_target_properties(tdoa_cli PROPERTIES OUTPUT_NAME tdoa)

@@ -19,6 +19,7 @@ Run add_verify_command(CLI::App& app);
 Run add_compare_command(CLI::App& app);
 Run add_solve_command(CLI::App& app);
 Run add_farfield_command(CLI::App& app);
+Run add_minimal_command(CLI::App& app);
 
 // A command line that parses but makes no sense (exit code kUsage).
 class UsageError : public std::runtime_error {

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
       {"compare", tdoa::cli::add_compare_command(app)},
       {"solve", tdoa::cli::add_solve_command(app)},
       {"farfield", tdoa::cli::add_farfield_command(app)},
+      {"minimal", tdoa::cli::add_minimal_command(app)},
   };
 
   // CLI11 would only say "A subcommand is required"; name the word it did not know.

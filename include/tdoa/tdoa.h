@@ -11,6 +11,7 @@
 #include <tdoa/instance.h>
 #include <tdoa/instance_io.h>
 #include <tdoa/minimal.h>
+#include <tdoa/minimal_cases.h>
 #include <tdoa/result.h>
 #include <tdoa/refine.h>
 #include <tdoa/result_io.h>

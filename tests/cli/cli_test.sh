@@ -136,5 +136,20 @@ expect 0 "wrote" -- "$tdoa" simulate --setup far-field --dim 2 -n 3 -m 3 --dista
 expect 0 "^status SOLVED: minimal case solved" -- "$tdoa" farfield "$work/ff2.csv" --refine none -o "$work/ff2.json"
 expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/ff2.json" "$work/ff2.truth.json" --max-error 1e-5
 
+# Minimal solvers (Ask, Kuang & Astrom): the bundled plane-receivers example is case (7, 4).
+expect 0 "^status SOLVED: 1 real solution" -- "$tdoa" minimal "$data/plane-receivers.csv" -o "$work/min.json"
+expect 0 "^PASS" -- "$tdoa" verify "$data/plane-receivers.csv" "$work/min.json"
+expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/min.json" "$data/plane-receivers.truth.json" --max-error 1e-9
+expect 0 "tdoa_plane_receivers_space_senders_6r5s" -- "$tdoa" minimal --list
+expect 0 "wrote" -- "$tdoa" simulate --setup low-dimension --receiver-dim 2 --sender-dim 3 -n 6 -m 5 --seed 2 -o "$work/m65"
+expect 0 "^status SOLVED" -- "$tdoa" minimal "$work/m65.csv" -o "$work/m65.json"
+expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/m65.json" "$work/m65.truth.json" --max-error 1e-8
+expect 4 "NOT_IMPLEMENTED" -- "$tdoa" minimal "$work/m65.csv" --case tdoa_plane_receivers_space_senders_9r3s
+expect 2 "needs 6 receivers and 5 senders, the instance has 7 and 4" -- "$tdoa" minimal "$data/plane-receivers.csv" --case tdoa_plane_receivers_space_senders_6r5s
+expect 0 "wrote" -- "$tdoa" simulate --setup low-dimension --receiver-dim 2 --sender-dim 3 -n 8 -m 4 --seed 2 -o "$work/m84"
+expect 2 "no minimal case has receivers spanning 2-D, senders 3-D, 8 receivers and 4 senders" -- "$tdoa" minimal "$work/m84.csv"
+expect 2 "unknown case" -- "$tdoa" minimal "$data/plane-receivers.csv" --case p3p
+expect 3 "states no receiver_dim" -- "$tdoa" minimal "$data/unit-disc.csv"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
