@@ -35,6 +35,7 @@ add_library(tdoa
   minimal/linearized_offset_solver.cc
   minimal/plane_receivers_space_senders_7r4s.cc
   minimal/plane_receivers_space_senders_6r5s.cc
+  minimal/plane_receivers_line_senders_5r3s.cc
   minimal/minimal_cases.cc
 )
 # Interval arithmetic switches the rounding mode: the compiler must not fold across it.

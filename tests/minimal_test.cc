@@ -152,6 +152,42 @@ INSTANTIATE_TEST_SUITE_P(
     case_name);
 
 // The rank constraints vanish at the true offsets, and their count is the paper's N_c.
+// Receivers in the unit square, senders on its x-axis edge (all in one plane, the receivers on
+// one side of the senders' line, so the solution is unique).
+Truth plane_and_line(sim::Random& random, int k, int n) {
+  Truth t = plane_and_space(random, k, n);
+  t.senders.bottomRows(2).setZero();
+  return t;
+}
+
+TEST(PlaneReceiversLineSenders, FiveByThreeRecoversRandomInstances) {
+  sim::Random random(53);
+  double worst = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Truth truth = plane_and_line(random, 5, 3);
+    std::vector<MinimalSolution> solutions;
+    std::string reason;
+    ASSERT_EQ(tdoa_plane_receivers_line_senders_5r3s(truth.measurements(), &solutions, &reason), 1)
+        << "trial " << trial << ": " << reason;
+    const MinimalSolution& s = solutions[0];
+    EXPECT_LT(s.max_residual, 1e-8);
+    // Senders on the x-axis, receivers at y >= 0, receiver 1 at x = 0.
+    EXPECT_LT(s.senders.bottomRows(2).norm(), 1e-12);
+    EXPECT_GE(s.receivers.row(1).minCoeff(), 0);
+    EXPECT_LT(std::abs(s.receivers(0, 0)), 1e-12);
+    Eigen::MatrixXd estimate(2, 8), expected(2, 8);
+    estimate.leftCols(5) = s.receivers.topRows(2);
+    estimate.rightCols(3) = s.senders.topRows(2);
+    expected.leftCols(5) = truth.receivers.topRows(2);
+    expected.rightCols(3) = truth.senders.topRows(2);
+    const RigidTransform map = best_rigid_transform(estimate, expected);
+    const double error = ((map.rotation * estimate).colwise() + map.translation - expected).colwise().norm().maxCoeff();
+    worst = std::max({worst, error, (s.offsets - truth.offsets).cwiseAbs().maxCoeff()});
+  }
+  std::printf("tdoa_plane_receivers_line_senders_5r3s: worst error %.3g\n", worst);
+  EXPECT_LT(worst, 1e-6);
+}
+
 TEST(RankConstraints, VanishAtTheTruth) {
   sim::Random random(9);
   const Truth t = plane_and_space(random, 7, 4);

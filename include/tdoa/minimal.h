@@ -38,4 +38,11 @@ int tdoa_plane_receivers_space_senders_7r4s(const Eigen::MatrixXd& f, std::vecto
 int tdoa_plane_receivers_space_senders_6r5s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                             std::string* reason = nullptr);
 
+// Receivers in a plane, senders on a line, 5 receivers and 3 senders: the 6 quadratic rank
+// constraints on 3 offsets, linear in their monomials up to a one-parameter family that the
+// monomials' consistency fixes. Each receiver's distance from the senders' line is known, not
+// its side: the frame has the senders on the x-axis and every receiver at y >= 0.
+int tdoa_plane_receivers_line_senders_5r3s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
+                                           std::string* reason = nullptr);
+
 }  // namespace tdoa

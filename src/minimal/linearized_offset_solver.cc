@@ -15,7 +15,7 @@ int fail(std::string* reason, const std::string& why) {
 
 }  // namespace
 
-int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, int receivers, int senders,
+int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receivers_lower, int receivers, int senders,
                                   std::vector<MinimalSolution>* solutions, std::string* reason) {
   solutions->clear();
   if (f.rows() != receivers || f.cols() != senders) {
@@ -33,14 +33,26 @@ int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, int receive
 
   const Eigen::MatrixXd d = g.rowwise() - offsets.offsets.transpose();
   if (d.minCoeff() < -1e-8) return fail(reason, "the offsets imply a negative distance: no real solution");
-  const LowerDimensionToa toa = solve_lower_dimension_toa(d.cwiseMax(0.0), low);
+  // With the offsets known it is a TOA problem, symmetric in the two sets.
+  const Eigen::MatrixXd distances = d.cwiseMax(0.0);
+  const LowerDimensionToa toa = solve_lower_dimension_toa(receivers_lower ? distances : distances.transpose(), low);
   if (!toa.ok) return fail(reason, toa.reason);
 
   MinimalSolution s;
   s.receivers = Eigen::MatrixXd::Zero(3, receivers);
-  s.receivers.topRows(low) = scale * toa.receivers;
   s.senders = Eigen::MatrixXd::Zero(3, senders);
-  s.senders.topRows(low + 1) = scale * toa.senders;
+  if (receivers_lower) {
+    s.receivers.topRows(low) = scale * toa.receivers;
+    s.senders.topRows(low + 1) = scale * toa.senders;
+  } else {
+    // The senders' span is the frame: move receiver 1 to the origin along it (the distances
+    // from the span stay), so that the result's gauge starts at receiver 1.
+    s.senders.topRows(low) = scale * toa.receivers;
+    s.receivers.topRows(low + 1) = scale * toa.senders;
+    const Eigen::VectorXd shift = s.receivers.col(0).head(low);
+    s.senders.topRows(low).colwise() -= shift;
+    s.receivers.topRows(low).colwise() -= shift;
+  }
   s.offsets = scale * offsets.offsets;
   for (Eigen::Index i = 0; i < f.rows(); ++i) {
     for (Eigen::Index j = 0; j < f.cols(); ++j) {

@@ -6,8 +6,9 @@
 
 namespace tdoa::minimal {
 
-// Receivers span `low` dimensions, senders `low + 1`; f is k x n. Returns 0 or 1.
-int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, int receivers, int senders,
+// One set spans `low` dimensions, the other `low + 1`: the receivers are the lower one when
+// `receivers_lower`. f is k x n. Returns 0 or 1.
+int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receivers_lower, int receivers, int senders,
                                   std::vector<MinimalSolution>* solutions, std::string* reason);
 
 }  // namespace tdoa::minimal

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <stdexcept>
 
+#include <tdoa/configuration.h>
+
 namespace tdoa {
 
 const std::vector<MinimalCase>& minimal_cases() {
@@ -20,7 +22,8 @@ const std::vector<MinimalCase>& minimal_cases() {
       {"tdoa_line_receivers_plane_senders_4r3s", 1, 2, 4, 3, 6, {}, "direct manipulation of the distance equations; not implemented yet"},
       {"tdoa_space_receivers_plane_senders_5r6s", 3, 2, 5, 6, 5, {}, "rank constraints with 5 solutions; not implemented yet"},
       {"tdoa_space_receivers_plane_senders_4r9s", 3, 2, 4, 9, 0, {}, "unsolved (also in the paper)"},
-      {"tdoa_plane_receivers_line_senders_5r3s", 2, 1, 5, 3, 1, {}, "rank constraints; not implemented yet"},
+      {"tdoa_plane_receivers_line_senders_5r3s", 2, 1, 5, 3, 1, tdoa_plane_receivers_line_senders_5r3s,
+       "rank constraints, linear in their monomials up to one parameter"},
       {"tdoa_plane_receivers_line_senders_4r4s", 2, 1, 4, 4, 5, {}, "rank constraints with 5 solutions; not implemented yet"},
       {"tdoa_plane_receivers_line_senders_3r5s", 2, 1, 3, 5, 16, {}, "needs the distance equations; not implemented yet"},
   };
@@ -79,9 +82,13 @@ Result solve_minimal(const Instance& instance, const MinimalCase& minimal_case, 
     const VerifyReport report = verify_configuration(instance, solution.configuration, eps);
     solution.max_residual = report.max_residual;
     solution.verified = report.pass;
+    solution.configuration = to_gauge_frame(solution.configuration);
     if (minimal_case.sender_dim > minimal_case.receiver_dim) {
       solution.note = "each sender's side of the receivers' " + std::string(minimal_case.receiver_dim == 1 ? "line" : "plane") +
-                      " is not observable: heights shown >= 0";
+                      " is not observable (its mirror image explains the data as well)";
+    } else if (minimal_case.receiver_dim > minimal_case.sender_dim) {
+      solution.note = "each receiver's side of the senders' " + std::string(minimal_case.sender_dim == 1 ? "line" : "plane") +
+                      " is not observable (its mirror image explains the data as well)";
     }
     result.solutions.push_back(std::move(solution));
   }
