@@ -36,6 +36,8 @@ add_library(tdoa
   minimal/plane_receivers_space_senders_7r4s.cc
   minimal/plane_receivers_space_senders_6r5s.cc
   minimal/plane_receivers_line_senders_5r3s.cc
+  minimal/plane_receivers_line_senders_4r4s.cc
+  minimal/space_receivers_plane_senders_5r6s.cc
   minimal/minimal_cases.cc
 )
 # Interval arithmetic switches the rounding mode: the compiler must not fold across it.

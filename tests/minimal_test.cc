@@ -160,33 +160,45 @@ Truth plane_and_line(sim::Random& random, int k, int n) {
   return t;
 }
 
-TEST(PlaneReceiversLineSenders, FiveByThreeRecoversRandomInstances) {
-  sim::Random random(53);
+class PlaneReceiversLineSenders : public ::testing::TestWithParam<Case> {};
+
+TEST_P(PlaneReceiversLineSenders, RecoverRandomInstances) {
+  const Case& c = GetParam();
+  sim::Random random(static_cast<std::uint64_t>(10 * c.receivers + c.senders));
   double worst = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    const Truth truth = plane_and_line(random, 5, 3);
+    const Truth truth = plane_and_line(random, c.receivers, c.senders);
     std::vector<MinimalSolution> solutions;
     std::string reason;
-    ASSERT_EQ(tdoa_plane_receivers_line_senders_5r3s(truth.measurements(), &solutions, &reason), 1)
-        << "trial " << trial << ": " << reason;
+    const int count = c.solver(truth.measurements(), &solutions, &reason);
+    ASSERT_GE(count, 1) << "trial " << trial << ": " << reason;
+    // The first is the truth; any other also reproduces the data.
+    for (const MinimalSolution& other : solutions) EXPECT_LT(other.max_residual, 1e-8);
     const MinimalSolution& s = solutions[0];
     EXPECT_LT(s.max_residual, 1e-8);
     // Senders on the x-axis, receivers at y >= 0, receiver 1 at x = 0.
     EXPECT_LT(s.senders.bottomRows(2).norm(), 1e-12);
     EXPECT_GE(s.receivers.row(1).minCoeff(), 0);
     EXPECT_LT(std::abs(s.receivers(0, 0)), 1e-12);
-    Eigen::MatrixXd estimate(2, 8), expected(2, 8);
-    estimate.leftCols(5) = s.receivers.topRows(2);
-    estimate.rightCols(3) = s.senders.topRows(2);
-    expected.leftCols(5) = truth.receivers.topRows(2);
-    expected.rightCols(3) = truth.senders.topRows(2);
+    const int k = c.receivers, n = c.senders;
+    Eigen::MatrixXd estimate(2, k + n), expected(2, k + n);
+    estimate.leftCols(k) = s.receivers.topRows(2);
+    estimate.rightCols(n) = s.senders.topRows(2);
+    expected.leftCols(k) = truth.receivers.topRows(2);
+    expected.rightCols(n) = truth.senders.topRows(2);
     const RigidTransform map = best_rigid_transform(estimate, expected);
     const double error = ((map.rotation * estimate).colwise() + map.translation - expected).colwise().norm().maxCoeff();
     worst = std::max({worst, error, (s.offsets - truth.offsets).cwiseAbs().maxCoeff()});
   }
-  std::printf("tdoa_plane_receivers_line_senders_5r3s: worst error %.3g\n", worst);
+  std::printf("%s: worst error %.3g\n", c.name, worst);
   EXPECT_LT(worst, 1e-6);
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, PlaneReceiversLineSenders,
+    ::testing::Values(Case{"tdoa_plane_receivers_line_senders_5r3s", 5, 3, tdoa_plane_receivers_line_senders_5r3s},
+                      Case{"tdoa_plane_receivers_line_senders_4r4s", 4, 4, tdoa_plane_receivers_line_senders_4r4s}),
+    case_name);
 
 TEST(RankConstraints, VanishAtTheTruth) {
   sim::Random random(9);

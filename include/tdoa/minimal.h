@@ -45,4 +45,17 @@ int tdoa_plane_receivers_space_senders_6r5s(const Eigen::MatrixXd& f, std::vecto
 int tdoa_plane_receivers_line_senders_5r3s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                            std::string* reason = nullptr);
 
+// Receivers in a plane, senders on a line, 4 and 4: 9 quadratic rank constraints on 4 offsets;
+// treated as linear in their 11 monomials they leave a one-parameter family that the
+// monomials' consistency fixes (the paper counts 5 solutions for its formulation).
+int tdoa_plane_receivers_line_senders_4r4s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
+                                           std::string* reason = nullptr);
+
+// Receivers in space, senders in a plane, 5 and 6 (also all in one plane): 40 cubic rank
+// constraints on 6 offsets, linear in their 42 monomials up to one parameter. Each receiver's
+// distance from the senders' plane is known, not its side: the senders are in z = 0 and every
+// receiver at z >= 0.
+int tdoa_space_receivers_plane_senders_5r6s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
+                                            std::string* reason = nullptr);
+
 }  // namespace tdoa

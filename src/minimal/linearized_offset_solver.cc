@@ -3,6 +3,7 @@
 #include "minimal/lower_dimension_toa.h"
 #include "minimal/rank_constraints.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tdoa::minimal {
@@ -29,45 +30,57 @@ int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receiv
   const Eigen::MatrixXd g = f / scale;
 
   const LinearizedOffsets offsets = solve_offsets_linearized(rank_constraints(g, low), static_cast<int>(senders));
-  if (!offsets.unique) return fail(reason, "offsets not determined: " + offsets.reason);
+  if (offsets.solutions.empty()) return fail(reason, "offsets not determined: " + offsets.reason);
 
-  const Eigen::MatrixXd d = g.rowwise() - offsets.offsets.transpose();
-  if (d.minCoeff() < -1e-8) return fail(reason, "the offsets imply a negative distance: no real solution");
-  // With the offsets known it is a TOA problem, symmetric in the two sets.
-  const Eigen::MatrixXd distances = d.cwiseMax(0.0);
-  const LowerDimensionToa toa = solve_lower_dimension_toa(receivers_lower ? distances : distances.transpose(), low);
-  if (!toa.ok) return fail(reason, toa.reason);
-
-  MinimalSolution s;
-  s.receivers = Eigen::MatrixXd::Zero(3, receivers);
-  s.senders = Eigen::MatrixXd::Zero(3, senders);
-  if (receivers_lower) {
-    s.receivers.topRows(low) = scale * toa.receivers;
-    s.senders.topRows(low + 1) = scale * toa.senders;
-  } else {
-    // The senders' span is the frame: move receiver 1 to the origin along it (the distances
-    // from the span stay), so that the result's gauge starts at receiver 1.
-    s.senders.topRows(low) = scale * toa.receivers;
-    s.receivers.topRows(low + 1) = scale * toa.senders;
-    const Eigen::VectorXd shift = s.receivers.col(0).head(low);
-    s.senders.topRows(low).colwise() -= shift;
-    s.receivers.topRows(low).colwise() -= shift;
-  }
-  s.offsets = scale * offsets.offsets;
-  for (Eigen::Index i = 0; i < f.rows(); ++i) {
-    for (Eigen::Index j = 0; j < f.cols(); ++j) {
-      const double r = f(i, j) - (s.receivers.col(i) - s.senders.col(j)).norm() - s.offsets(j);
-      s.max_residual = std::max(s.max_residual, std::abs(r));
+  std::string last_failure;
+  for (const Eigen::VectorXd& o : offsets.solutions) {
+    const Eigen::MatrixXd d = g.rowwise() - o.transpose();
+    if (d.minCoeff() < -1e-8) {
+      last_failure = "the offsets imply a negative distance: no real solution";
+      continue;
     }
+    // With the offsets known it is a TOA problem, symmetric in the two sets.
+    const Eigen::MatrixXd distances = d.cwiseMax(0.0);
+    const LowerDimensionToa toa = solve_lower_dimension_toa(receivers_lower ? distances : distances.transpose(), low);
+    if (!toa.ok) {
+      last_failure = toa.reason;
+      continue;
+    }
+    MinimalSolution s;
+    s.receivers = Eigen::MatrixXd::Zero(3, receivers);
+    s.senders = Eigen::MatrixXd::Zero(3, senders);
+    if (receivers_lower) {
+      s.receivers.topRows(low) = scale * toa.receivers;
+      s.senders.topRows(low + 1) = scale * toa.senders;
+    } else {
+      // The senders' span is the frame: move receiver 1 to the origin along it (the distances
+      // from the span stay), so that the result's gauge starts at receiver 1.
+      s.senders.topRows(low) = scale * toa.receivers;
+      s.receivers.topRows(low + 1) = scale * toa.senders;
+      const Eigen::VectorXd shift = s.receivers.col(0).head(low);
+      s.senders.topRows(low).colwise() -= shift;
+      s.receivers.topRows(low).colwise() -= shift;
+    }
+    s.offsets = scale * o;
+    for (Eigen::Index i = 0; i < f.rows(); ++i) {
+      for (Eigen::Index j = 0; j < f.cols(); ++j) {
+        const double r = f(i, j) - (s.receivers.col(i) - s.senders.col(j)).norm() - s.offsets(j);
+        s.max_residual = std::max(s.max_residual, std::abs(r));
+      }
+    }
+    // A solution that does not reproduce the data is degenerate input, not an answer.
+    if (!(s.max_residual <= 1e-6 * scale)) {
+      last_failure = "the reconstruction does not reproduce the data (max residual " +
+                     std::to_string(s.max_residual / scale) +
+                     " of the largest measurement): the input is degenerate or does not fit this case";
+      continue;
+    }
+    solutions->push_back(std::move(s));
   }
-  // A solution that does not reproduce the data is degenerate input, not an answer.
-  if (!(s.max_residual <= 1e-6 * scale)) {
-    return fail(reason, "the reconstruction does not reproduce the data (max residual " +
-                            std::to_string(s.max_residual / scale) + " of the largest measurement): the input is "
-                            "degenerate or does not fit this case");
-  }
-  solutions->push_back(std::move(s));
-  return 1;
+  if (solutions->empty()) return fail(reason, last_failure);
+  std::sort(solutions->begin(), solutions->end(),
+            [](const MinimalSolution& a, const MinimalSolution& b) { return a.max_residual < b.max_residual; });
+  return static_cast<int>(solutions->size());
 }
 
 }  // namespace tdoa::minimal

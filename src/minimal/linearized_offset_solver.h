@@ -7,7 +7,7 @@
 namespace tdoa::minimal {
 
 // One set spans `low` dimensions, the other `low + 1`: the receivers are the lower one when
-// `receivers_lower`. f is k x n. Returns 0 or 1.
+// `receivers_lower`. f is k x n. Returns the number of solutions (at most 2).
 int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receivers_lower, int receivers, int senders,
                                   std::vector<MinimalSolution>* solutions, std::string* reason);
 

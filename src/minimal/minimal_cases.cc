@@ -20,11 +20,15 @@ const std::vector<MinimalCase>& minimal_cases() {
        "all in one plane: the (7,4) solver, senders' heights 0"},
       {"tdoa_line_receivers_plane_senders_5r2s", 1, 2, 5, 2, 10, {}, "direct manipulation of the distance equations; not implemented yet"},
       {"tdoa_line_receivers_plane_senders_4r3s", 1, 2, 4, 3, 6, {}, "direct manipulation of the distance equations; not implemented yet"},
-      {"tdoa_space_receivers_plane_senders_5r6s", 3, 2, 5, 6, 5, {}, "rank constraints with 5 solutions; not implemented yet"},
+      {"tdoa_space_receivers_plane_senders_5r6s", 3, 2, 5, 6, 5, tdoa_space_receivers_plane_senders_5r6s,
+       "rank constraints, linear in their monomials up to one parameter (the paper counts 5 solutions)"},
+      {"tdoa_plane_receivers_plane_senders_5r6s", 2, 2, 5, 6, 5, tdoa_space_receivers_plane_senders_5r6s,
+       "all in one plane: the (5,6) solver, receivers' heights 0"},
       {"tdoa_space_receivers_plane_senders_4r9s", 3, 2, 4, 9, 0, {}, "unsolved (also in the paper)"},
       {"tdoa_plane_receivers_line_senders_5r3s", 2, 1, 5, 3, 1, tdoa_plane_receivers_line_senders_5r3s,
        "rank constraints, linear in their monomials up to one parameter"},
-      {"tdoa_plane_receivers_line_senders_4r4s", 2, 1, 4, 4, 5, {}, "rank constraints with 5 solutions; not implemented yet"},
+      {"tdoa_plane_receivers_line_senders_4r4s", 2, 1, 4, 4, 5, tdoa_plane_receivers_line_senders_4r4s,
+       "rank constraints, linear in their monomials up to one parameter (the paper counts 5 solutions)"},
       {"tdoa_plane_receivers_line_senders_3r5s", 2, 1, 3, 5, 16, {}, "needs the distance equations; not implemented yet"},
   };
   return cases;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 
 namespace tdoa::minimal {
@@ -57,7 +58,7 @@ std::vector<std::vector<int>> subsets(int count, int size) {
 // The monomial vectors of the null space are v(t) = a + t b (the constant monomial fixed to 1;
 // null spaces of dimension 2). The true one is also consistent as monomials: v[o_v m] =
 // v[o_v] v[m] for every pair present, which is quadratic in t.
-Eigen::VectorXd consistent_null_vector(const Eigen::MatrixXd& basis,
+std::vector<Eigen::VectorXd> consistent_null_vectors(const Eigen::MatrixXd& basis,
                                        const std::map<OffsetPolynomial::Exponents, int>& columns, int constant,
                                        std::string* reason) {
   const Eigen::Index q = basis.cols();
@@ -72,7 +73,7 @@ Eigen::VectorXd consistent_null_vector(const Eigen::MatrixXd& basis,
   const Eigen::MatrixXd w = row_svd.matrixV().rightCols(q - 1);
   const Eigen::VectorXd a = basis * c0;
   const Eigen::MatrixXd b = basis * w;  // monomials x (q - 1)
-  if (q == 1) return a;
+  if (q == 1) return {a};
 
   // One free parameter t (q = 2): each relation is a quadratic c0 + c1 t + c2 t^2.
   std::vector<Eigen::VectorXd> rows;
@@ -133,16 +134,28 @@ Eigen::VectorXd consistent_null_vector(const Eigen::MatrixXd& basis,
     *reason = "the monomial relations do not involve the free parameter";
     return {};
   }
-  double best = candidates.front(), best_misfit = misfit(best);
+  // Every candidate that satisfies all relations is a solution; near-equal ones are one.
+  std::vector<std::pair<double, double>> accepted;  // misfit, t
+  const double threshold = 1e-12 * static_cast<double>(rows.size());
+  double best_misfit = std::numeric_limits<double>::infinity();
   for (const double t : candidates) {
     const double m = misfit(t);
-    if (m < best_misfit) best = t, best_misfit = m;
+    best_misfit = std::min(best_misfit, m);
+    if (!(m <= threshold)) continue;
+    bool duplicate = false;
+    for (const auto& [other_misfit, other] : accepted) {
+      duplicate = duplicate || std::abs(other - t) <= 1e-6 * std::max(1.0, std::abs(t));
+    }
+    if (!duplicate) accepted.emplace_back(m, t);
   }
-  if (!(best_misfit <= 1e-12 * static_cast<double>(rows.size()))) {
+  if (accepted.empty()) {
     *reason = "no point of the null space is consistent as monomials (misfit " + std::to_string(best_misfit) + ")";
     return {};
   }
-  return a + b.col(0) * best;
+  std::sort(accepted.begin(), accepted.end());
+  std::vector<Eigen::VectorXd> out;
+  for (const auto& [m, t] : accepted) out.push_back(a + b.col(0) * t);
+  return out;
 }
 
 }  // namespace
@@ -203,7 +216,11 @@ LinearizedOffsets solve_offsets_linearized(const std::vector<OffsetPolynomial>& 
     const double norm = matrix.row(static_cast<Eigen::Index>(r)).norm();
     if (norm > 0) matrix.row(static_cast<Eigen::Index>(r)) /= norm;
   }
-  if (matrix.rows() < index - 1) {
+  if (constraints.empty()) {
+    out.reason = "there are no rank constraints (too few receivers or senders for a minor)";
+    return out;
+  }
+  if (matrix.rows() < index - kMaxNullDimension) {
     out.reason = std::to_string(matrix.rows()) + " constraints for " + std::to_string(index) + " monomials";
     out.null_dimension = static_cast<int>(index - matrix.rows());
     return out;
@@ -211,7 +228,7 @@ LinearizedOffsets solve_offsets_linearized(const std::vector<OffsetPolynomial>& 
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(matrix, Eigen::ComputeFullV);
   const Eigen::VectorXd& sigma = svd.singularValues();
   for (Eigen::Index k = 0; k < index; ++k) {
-    if (k >= sigma.size() || sigma(k) <= tolerance * sigma(0)) ++out.null_dimension;
+    if (k >= sigma.size() || !(sigma(k) > tolerance * sigma(0))) ++out.null_dimension;
   }
   const int q = out.null_dimension;
   out.gap = index > q ? sigma(index - q - 1) / sigma(0) : 0;
@@ -224,21 +241,23 @@ LinearizedOffsets solve_offsets_linearized(const std::vector<OffsetPolynomial>& 
     return out;
   }
   const Eigen::MatrixXd basis = svd.matrixV().rightCols(q);
-  const Eigen::VectorXd v = consistent_null_vector(basis, columns, columns.at(one), &out.reason);
-  if (v.size() == 0) return out;
-  const double scale = v(columns.at(one));
-  out.offsets.resize(variables);
-  for (int variable = 0; variable < variables; ++variable) {
-    OffsetPolynomial::Exponents e = one;
-    e[static_cast<std::size_t>(variable)] = 1;
-    const auto it = columns.find(e);
-    if (it == columns.end()) {
-      out.reason = "offset " + std::to_string(variable + 1) + " does not appear linearly in the constraints";
-      return out;
+  for (const Eigen::VectorXd& v : consistent_null_vectors(basis, columns, columns.at(one), &out.reason)) {
+    const double scale = v(columns.at(one));
+    Eigen::VectorXd offsets(variables);
+    bool complete = true;
+    for (int variable = 0; variable < variables; ++variable) {
+      OffsetPolynomial::Exponents e = one;
+      e[static_cast<std::size_t>(variable)] = 1;
+      const auto it = columns.find(e);
+      if (it == columns.end()) {
+        out.reason = "offset " + std::to_string(variable + 1) + " does not appear linearly in the constraints";
+        complete = false;
+        break;
+      }
+      offsets(variable) = v(it->second) / scale;
     }
-    out.offsets(variable) = v(it->second) / scale;
+    if (complete) out.solutions.push_back(offsets);
   }
-  out.unique = true;
   return out;
 }
 

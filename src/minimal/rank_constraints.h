@@ -21,15 +21,17 @@ std::vector<std::vector<OffsetPolynomial>> compacted_measurements(const Eigen::M
 // true offsets.
 std::vector<OffsetPolynomial> rank_constraints(const Eigen::MatrixXd& f, int rank);
 
-// Treats every monomial of the constraints as an unknown. When their coefficient matrix leaves a
-// one-dimensional null space the offsets are read from it (the monomial 1 scaled to 1).
+// Treats every monomial of the constraints as an unknown. Every solution's monomial vector lies
+// in the null space of their coefficient matrix. A one-dimensional null space gives the offsets
+// directly (the monomial 1 scaled to 1); in a two-dimensional one, v(t) = a + t b, the
+// solutions are the t at which v(t) is consistent as monomials (v[o_v m] = v[o_v] v[m]): common
+// roots of quadratics in t, so there are at most two, and all real ones are returned.
 struct LinearizedOffsets {
-  bool unique = false;
-  Eigen::VectorXd offsets;
+  std::vector<Eigen::VectorXd> solutions;  // offsets, best fitting first
   int monomials = 0;
   int null_dimension = 0;     // numerically: singular values below tolerance * the largest
-  double gap = 0;             // second smallest / largest singular value (the margin)
-  std::string reason;         // when not unique
+  double gap = 0;             // smallest nonzero / largest singular value (the margin)
+  std::string reason;         // when there is no solution
 };
 LinearizedOffsets solve_offsets_linearized(const std::vector<OffsetPolynomial>& constraints, int variables,
                                            double tolerance = 1e-10);
