@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <functional>
 
 namespace tdoa {
@@ -199,6 +200,92 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Case{"tdoa_plane_receivers_line_senders_5r3s", 5, 3, tdoa_plane_receivers_line_senders_5r3s},
                       Case{"tdoa_plane_receivers_line_senders_4r4s", 4, 4, tdoa_plane_receivers_line_senders_4r4s}),
     case_name);
+
+// Receivers in the unit cube (or square), senders in the unit square z = 0.
+Truth space_and_plane(sim::Random& random, int k, int n, bool receivers_in_plane) {
+  Truth t = plane_and_space(random, n, k);  // swap the roles, then swap back
+  Truth out;
+  out.receivers = t.senders;
+  out.senders = t.receivers;
+  if (receivers_in_plane) out.receivers.row(2).setZero();
+  out.offsets.resize(n);
+  for (int j = 0; j < n; ++j) out.offsets(j) = random.uniform(-1, 1);
+  return out;
+}
+
+TEST(SpaceReceiversPlaneSenders, FiveBySixReturnsTheTruthAmongItsSolutions) {
+  for (const bool planar : {false, true}) {
+    sim::Random random(planar ? 56 : 65);
+    double worst = 0;
+    int total = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+      const Truth truth = space_and_plane(random, 5, 6, planar);
+      std::vector<MinimalSolution> solutions;
+      std::string reason;
+      const int count = tdoa_space_receivers_plane_senders_5r6s(truth.measurements(), &solutions, &reason);
+      ASSERT_GE(count, 1) << "trial " << trial << ": " << reason;
+      ASSERT_LE(count, 5);  // the table's count, over the complex numbers
+      total += count;
+      // Every returned solution reproduces the data; one of them is the truth (up to the gauge
+      // and each receiver's side of the senders' plane, all on one side here).
+      double best = std::numeric_limits<double>::infinity();
+      for (const MinimalSolution& s : solutions) {
+        EXPECT_LT(s.max_residual, 1e-8);
+        EXPECT_LT(s.senders.row(2).norm(), 1e-12);
+        EXPECT_GE(s.receivers.row(2).minCoeff(), 0);
+        Eigen::MatrixXd estimate(3, 11), expected(3, 11);
+        estimate.leftCols(5) = s.receivers;
+        // All in one plane, the heights are square roots of rounding errors (about 1e-5): a
+        // planar instance (dim 2) drops them, and so does the comparison.
+        if (planar) estimate.block(2, 0, 1, 5).setZero();
+        estimate.rightCols(6) = s.senders;
+        expected.leftCols(5) = truth.receivers;
+        expected.rightCols(6) = truth.senders;
+        const RigidTransform map = best_rigid_transform(estimate, expected);
+        best = std::min(best, ((map.rotation * estimate).colwise() + map.translation - expected).colwise().norm().maxCoeff() +
+                                  (s.offsets - truth.offsets).cwiseAbs().maxCoeff());
+      }
+      worst = std::max(worst, best);
+    }
+    std::printf("tdoa_space_receivers_plane_senders_5r6s%s: worst error %.3g, %.2f real solutions on average\n",
+                planar ? " (all in one plane)" : "", worst, total / 100.0);
+    EXPECT_LT(worst, 1e-6);
+  }
+}
+
+// How many solutions the linearized rank constraints have over the complex numbers, against
+// the paper's table: equal for (7,4), (5,3) and (5,6); the paper's (6,5) solver uses a minimal
+// subset of the constraints (10 solutions) where all of them give one; for (4,4) all 9
+// constraints leave a two-dimensional null space, so at most 2 (the paper: 5).
+TEST(RankConstraints, SolutionCountsAgainstTheTable) {
+  struct Expected {
+    int receivers, senders, receiver_dim, sender_dim, count;
+  };
+  for (const Expected& e : {Expected{7, 4, 2, 3, 1}, Expected{6, 5, 2, 3, 1}, Expected{5, 3, 2, 1, 1},
+                            Expected{4, 4, 2, 1, 2}, Expected{5, 6, 3, 2, 5}}) {
+    sim::Random random(static_cast<std::uint64_t>(100 * e.receivers + e.senders));
+    for (int trial = 0; trial < 10; ++trial) {
+      Truth t;
+      t.receivers = Eigen::MatrixXd::Zero(3, e.receivers);
+      t.senders = Eigen::MatrixXd::Zero(3, e.senders);
+      t.offsets.resize(e.senders);
+      for (int i = 0; i < e.receivers; ++i) t.receivers.col(i).head(e.receiver_dim) = random.in_box(Eigen::VectorXd::Ones(e.receiver_dim));
+      for (int j = 0; j < e.senders; ++j) {
+        t.senders.col(j).head(e.sender_dim) = random.in_box(Eigen::VectorXd::Ones(e.sender_dim));
+        t.offsets(j) = random.uniform(-1, 1);
+      }
+      const Eigen::MatrixXd f = t.measurements();
+      const auto result = minimal::solve_offsets_linearized(
+          minimal::rank_constraints(f / f.maxCoeff(), std::min(e.receiver_dim, e.sender_dim)), e.senders);
+      EXPECT_EQ(result.null_dimension, e.count) << e.receivers << " x " << e.senders;
+      EXPECT_EQ(result.complex_solutions, e.count) << e.receivers << " x " << e.senders << ": " << result.reason;
+      // The truth is among the real ones.
+      double best = std::numeric_limits<double>::infinity();
+      for (const Eigen::VectorXd& o : result.solutions) best = std::min(best, (o - t.offsets / f.maxCoeff()).norm());
+      EXPECT_LT(best, 1e-8) << e.receivers << " x " << e.senders;
+    }
+  }
+}
 
 TEST(RankConstraints, VanishAtTheTruth) {
   sim::Random random(9);

@@ -1,9 +1,11 @@
 #include "minimal/rank_constraints.h"
 
 #include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <functional>
 #include <limits>
 #include <numeric>
@@ -11,8 +13,8 @@
 namespace tdoa::minimal {
 namespace {
 
-// Larger null spaces are left to dedicated solvers.
-constexpr int kMaxNullDimension = 2;
+// Null spaces up to this dimension are solved (2: monomial consistency; more: eigenvalues).
+constexpr int kMaxNullDimension = 12;
 
 }  // namespace
 
@@ -158,6 +160,57 @@ std::vector<Eigen::VectorXd> consistent_null_vectors(const Eigen::MatrixXd& basi
   return out;
 }
 
+// Null spaces of dimension q > 2: if the q solutions are affine with independent monomial
+// vectors, the null space is spanned by them. For a set B of q monomials whose products with a
+// variable x are all monomials of the system, N_xB = N_B C^-1 D C with D the values of x at the
+// solutions, so the eigenvalues of N_B^-1 N_xB are those values and each eigenvector w gives a
+// solution's monomial vector N w (the Stetter / null-space method). B is chosen by column-
+// pivoted QR for conditioning; complex eigenvalues are complex solutions, skipped.
+std::vector<Eigen::VectorXd> eigen_null_vectors(const Eigen::MatrixXd& basis,
+                                                const std::map<OffsetPolynomial::Exponents, int>& columns,
+                                                int constant, int* complex_solutions, std::string* reason) {
+  const Eigen::Index q = basis.cols();
+  const std::size_t variables = columns.begin()->first.size();
+  for (std::size_t x = 0; x < variables; ++x) {
+    // Monomials m with x m also a monomial of the system.
+    std::vector<std::pair<int, int>> shiftable;  // (row of m, row of x m)
+    for (const auto& [e, row] : columns) {
+      OffsetPolynomial::Exponents shifted = e;
+      shifted[x] += 1;
+      const auto it = columns.find(shifted);
+      if (it != columns.end()) shiftable.emplace_back(row, it->second);
+    }
+    if (static_cast<Eigen::Index>(shiftable.size()) < q) continue;
+    Eigen::MatrixXd candidates(static_cast<Eigen::Index>(shiftable.size()), q);
+    for (std::size_t k = 0; k < shiftable.size(); ++k) candidates.row(static_cast<Eigen::Index>(k)) = basis.row(shiftable[k].first);
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(candidates.transpose());
+    if (qr.rank() < q) continue;
+    Eigen::MatrixXd nb(q, q), nxb(q, q);
+    for (Eigen::Index k = 0; k < q; ++k) {
+      const auto& [row, shifted_row] = shiftable[static_cast<std::size_t>(qr.colsPermutation().indices()(k))];
+      nb.row(k) = basis.row(row);
+      nxb.row(k) = basis.row(shifted_row);
+    }
+    const Eigen::MatrixXd action = nb.partialPivLu().solve(nxb);
+    const Eigen::EigenSolver<Eigen::MatrixXd> eigen(action);
+    if (eigen.info() != Eigen::Success) continue;
+    *complex_solutions = static_cast<int>(q);
+    std::vector<Eigen::VectorXd> out;
+    for (Eigen::Index k = 0; k < q; ++k) {
+      const Eigen::VectorXcd v = basis.cast<std::complex<double>>() * eigen.eigenvectors().col(k);
+      const std::complex<double> scale = v(constant);
+      if (std::abs(scale) < 1e-12 * v.cwiseAbs().maxCoeff()) continue;  // at infinity
+      const Eigen::VectorXcd normalized = v / scale;
+      if (normalized.imag().cwiseAbs().maxCoeff() > 1e-8 * std::max(1.0, normalized.real().cwiseAbs().maxCoeff())) continue;
+      out.push_back(normalized.real());
+    }
+    if (out.empty()) *reason = "all " + std::to_string(q) + " solutions of the linearized constraints are complex";
+    return out;
+  }
+  *reason = "no monomial basis of the " + std::to_string(q) + "-dimensional null space can be shifted";
+  return {};
+}
+
 }  // namespace
 
 std::vector<OffsetPolynomial> rank_constraints(const Eigen::MatrixXd& f, int rank) {
@@ -241,7 +294,11 @@ LinearizedOffsets solve_offsets_linearized(const std::vector<OffsetPolynomial>& 
     return out;
   }
   const Eigen::MatrixXd basis = svd.matrixV().rightCols(q);
-  for (const Eigen::VectorXd& v : consistent_null_vectors(basis, columns, columns.at(one), &out.reason)) {
+  const std::vector<Eigen::VectorXd> vectors =
+      q <= 2 ? consistent_null_vectors(basis, columns, columns.at(one), &out.reason)
+             : eigen_null_vectors(basis, columns, columns.at(one), &out.complex_solutions, &out.reason);
+  if (q <= 2) out.complex_solutions = static_cast<int>(vectors.size());
+  for (const Eigen::VectorXd& v : vectors) {
     const double scale = v(columns.at(one));
     Eigen::VectorXd offsets(variables);
     bool complete = true;

@@ -25,11 +25,13 @@ std::vector<OffsetPolynomial> rank_constraints(const Eigen::MatrixXd& f, int ran
 // in the null space of their coefficient matrix. A one-dimensional null space gives the offsets
 // directly (the monomial 1 scaled to 1); in a two-dimensional one, v(t) = a + t b, the
 // solutions are the t at which v(t) is consistent as monomials (v[o_v m] = v[o_v] v[m]): common
-// roots of quadratics in t, so there are at most two, and all real ones are returned.
+// roots of quadratics in t, so there are at most two, and all real ones are returned. Larger
+// null spaces are solved as an eigenvalue problem (the null-space / Stetter method).
 struct LinearizedOffsets {
   std::vector<Eigen::VectorXd> solutions;  // offsets, best fitting first
   int monomials = 0;
   int null_dimension = 0;     // numerically: singular values below tolerance * the largest
+  int complex_solutions = 0;  // solutions over the complex numbers found in the null space
   double gap = 0;             // smallest nonzero / largest singular value (the margin)
   std::string reason;         // when there is no solution
 };
