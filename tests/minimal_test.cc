@@ -5,12 +5,14 @@
 
 #include <tdoa/compare.h>
 #include <tdoa/minimal.h>
+#include <tdoa/minimal_cases.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <functional>
+#include <set>
 
 namespace tdoa {
 namespace {
@@ -285,6 +287,52 @@ TEST(RankConstraints, SolutionCountsAgainstTheTable) {
       EXPECT_LT(best, 1e-8) << e.receivers << " x " << e.senders;
     }
   }
+}
+
+// Every implemented case on degenerate layouts (everything on one line, two receivers at one
+// place, two senders at one place): no solution with a reason, or solutions that reproduce the
+// data, never garbage.
+TEST(MinimalCases, DegenerateLayoutsNeverGiveGarbage) {
+  sim::Random random(99);
+  for (const MinimalCase& c : minimal_cases()) {
+    if (!c.solver) continue;
+    for (int layout = 0; layout < 3; ++layout) {
+      Truth t = plane_and_space(random, c.receivers, c.senders);
+      if (layout == 0) {
+        for (int i = 0; i < c.receivers; ++i) t.receivers.col(i) << 0.1 * i, 0.05 * i, 0;
+        for (int j = 0; j < c.senders; ++j) t.senders.col(j) << 0.3 * j - 0.2, 0.15 * j - 0.1, 0;
+      } else if (layout == 1) {
+        t.receivers.col(2) = t.receivers.col(1);
+      } else {
+        t.senders.col(1) = t.senders.col(0);
+      }
+      std::vector<MinimalSolution> solutions;
+      std::string reason;
+      const int count = c.solver(t.measurements(), &solutions, &reason);
+      EXPECT_EQ(count, static_cast<int>(solutions.size()));
+      if (count == 0) {
+        EXPECT_FALSE(reason.empty()) << c.name << " layout " << layout;
+      }
+      for (const MinimalSolution& s : solutions) {
+        EXPECT_LT(s.max_residual, 1e-6 * t.measurements().cwiseAbs().maxCoeff()) << c.name << " layout " << layout;
+        EXPECT_TRUE(s.receivers.allFinite() && s.senders.allFinite() && s.offsets.allFinite());
+      }
+    }
+  }
+}
+
+// The case table: names unique, dimensions differ by at most one, and every implemented case is
+// found from its own dimensions and sizes.
+TEST(MinimalCases, TableIsConsistent) {
+  std::set<std::string> names;
+  for (const MinimalCase& c : minimal_cases()) {
+    EXPECT_TRUE(names.insert(c.name).second) << c.name;
+    EXPECT_LE(std::abs(c.receiver_dim - c.sender_dim), 1) << c.name;
+    EXPECT_EQ(find_minimal_case(c.name), &c);
+    EXPECT_EQ(find_minimal_case(c.receiver_dim, c.sender_dim, c.receivers, c.senders), &c) << c.name;
+    EXPECT_FALSE(c.note.empty());
+  }
+  EXPECT_EQ(find_minimal_case("p3p"), nullptr);
 }
 
 TEST(RankConstraints, VanishAtTheTruth) {

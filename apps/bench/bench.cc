@@ -5,7 +5,9 @@
 //   tdoa-bench precision  time and nodes against the target width for one instance (their Fig. 4).
 //   tdoa-bench band       nanoseconds per signal of the band test beside the one-point floor.
 //   tdoa-bench farfield   the far-field studies of Kuang et al. (far_field_bench.cc).
+//   tdoa-bench minimal    the minimal solvers' study of Ask et al. (minimal_bench.cc).
 #include "far_field_bench.h"
+#include "minimal_bench.h"
 #include "search/band_test.h"
 
 #include <tdoa/configuration.h>
@@ -253,9 +255,12 @@ int main(int argc, char** argv) {
 
   CLI::App* far_field = nullptr;
   const auto run_far_field = tdoa::bench::add_far_field_command(app, &far_field);
+  CLI::App* minimal = nullptr;
+  const auto run_minimal = tdoa::bench::add_minimal_command(app, &minimal);
 
   CLI11_PARSE(app, argc, argv);
   if (far_field->parsed()) return run_far_field();
+  if (minimal->parsed()) return run_minimal();
   if (protocol->parsed()) return run_protocol(p);
   if (precision->parsed()) return run_precision(signals, seed, threads, precision_csv);
   return run_band(receivers, radius, repeats);

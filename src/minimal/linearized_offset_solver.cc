@@ -17,7 +17,7 @@ int fail(std::string* reason, const std::string& why) {
 }  // namespace
 
 int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receivers_lower, int receivers, int senders,
-                                  std::vector<MinimalSolution>* solutions, std::string* reason) {
+                                  int null_dimension, std::vector<MinimalSolution>* solutions, std::string* reason) {
   solutions->clear();
   if (f.rows() != receivers || f.cols() != senders) {
     return fail(reason, "expected " + std::to_string(receivers) + " receivers x " + std::to_string(senders) +
@@ -29,13 +29,14 @@ int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receiv
   if (!(scale > 0)) return fail(reason, "all measurements are zero");
   const Eigen::MatrixXd g = f / scale;
 
-  const LinearizedOffsets offsets = solve_offsets_linearized(rank_constraints(g, low), static_cast<int>(senders));
+  const LinearizedOffsets offsets =
+      solve_offsets_linearized(rank_constraints(g, low), static_cast<int>(senders), null_dimension);
   if (offsets.solutions.empty()) return fail(reason, "offsets not determined: " + offsets.reason);
 
   std::string last_failure;
   for (const Eigen::VectorXd& o : offsets.solutions) {
     const Eigen::MatrixXd d = g.rowwise() - o.transpose();
-    if (d.minCoeff() < -1e-8) {
+    if (d.minCoeff() < -1e-2) {
       last_failure = "the offsets imply a negative distance: no real solution";
       continue;
     }
@@ -69,7 +70,7 @@ int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receiv
       }
     }
     // A solution that does not reproduce the data is degenerate input, not an answer.
-    if (!(s.max_residual <= 1e-6 * scale)) {
+    if (!(s.max_residual <= 1e-2 * scale)) {
       last_failure = "the reconstruction does not reproduce the data (max residual " +
                      std::to_string(s.max_residual / scale) +
                      " of the largest measurement): the input is degenerate or does not fit this case";
@@ -80,6 +81,10 @@ int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receiv
   if (solutions->empty()) return fail(reason, last_failure);
   std::sort(solutions->begin(), solutions->end(),
             [](const MinimalSolution& a, const MinimalSolution& b) { return a.max_residual < b.max_residual; });
+  // Exact data reproduce to rounding: then a candidate missing them by 1e-6 is spurious. Noisy
+  // data reproduce to about the noise: candidates much worse than the best are dropped.
+  const double keep = std::max(1e-6 * scale, 10 * solutions->front().max_residual);
+  while (solutions->size() > 1 && solutions->back().max_residual > keep) solutions->pop_back();
   return static_cast<int>(solutions->size());
 }
 

@@ -8,7 +8,11 @@ namespace tdoa::minimal {
 
 // One set spans `low` dimensions, the other `low + 1`: the receivers are the lower one when
 // `receivers_lower`. f is k x n. Returns the number of solutions (at most 2).
+// `null_dimension` is the case's (see rank_constraints.h). Candidates that miss the data by more
+// than 1 % of the largest measurement are dropped as degenerate, and so are those more than 10
+// times worse than the best one (and above 1e-6 of the largest measurement): exact data
+// reproduce to rounding, noisy data by about the noise.
 int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receivers_lower, int receivers, int senders,
-                                  std::vector<MinimalSolution>* solutions, std::string* reason);
+                                  int null_dimension, std::vector<MinimalSolution>* solutions, std::string* reason);
 
 }  // namespace tdoa::minimal

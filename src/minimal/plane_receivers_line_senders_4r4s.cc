@@ -5,7 +5,7 @@ namespace tdoa {
 
 int tdoa_plane_receivers_line_senders_4r4s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                            std::string* reason) {
-  return minimal::solve_with_linearized_offsets(f, 1, false, 4, 4, solutions, reason);
+  return minimal::solve_with_linearized_offsets(f, 1, false, 4, 4, 2, solutions, reason);
 }
 
 }  // namespace tdoa

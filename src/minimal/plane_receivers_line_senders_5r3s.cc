@@ -5,7 +5,7 @@ namespace tdoa {
 
 int tdoa_plane_receivers_line_senders_5r3s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                            std::string* reason) {
-  return minimal::solve_with_linearized_offsets(f, 1, false, 5, 3, solutions, reason);
+  return minimal::solve_with_linearized_offsets(f, 1, false, 5, 3, 1, solutions, reason);
 }
 
 }  // namespace tdoa

@@ -5,7 +5,7 @@ namespace tdoa {
 
 int tdoa_plane_receivers_space_senders_6r5s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                             std::string* reason) {
-  return minimal::solve_with_linearized_offsets(f, 2, true, 6, 5, solutions, reason);
+  return minimal::solve_with_linearized_offsets(f, 2, true, 6, 5, 1, solutions, reason);
 }
 
 }  // namespace tdoa

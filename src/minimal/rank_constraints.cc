@@ -57,6 +57,10 @@ std::vector<std::vector<int>> subsets(int count, int size) {
   return out;
 }
 
+void threshold_exceeded(double misfit, std::string* reason) {
+  *reason = "no point of the null space is consistent as monomials (misfit " + std::to_string(misfit) + ")";
+}
+
 // The monomial vectors of the null space are v(t) = a + t b (the constant monomial fixed to 1;
 // null spaces of dimension 2). The true one is also consistent as monomials: v[o_v m] =
 // v[o_v] v[m] for every pair present, which is quadratic in t.
@@ -136,14 +140,16 @@ std::vector<Eigen::VectorXd> consistent_null_vectors(const Eigen::MatrixXd& basi
     *reason = "the monomial relations do not involve the free parameter";
     return {};
   }
-  // Every candidate that satisfies all relations is a solution; near-equal ones are one.
+  // Every candidate that satisfies all relations is a solution (near-equal ones are one); with
+  // noisy data none does exactly, and the best is taken with those nearly as good.
   std::vector<std::pair<double, double>> accepted;  // misfit, t
-  const double threshold = 1e-12 * static_cast<double>(rows.size());
   double best_misfit = std::numeric_limits<double>::infinity();
+  for (const double t : candidates) best_misfit = std::min(best_misfit, misfit(t));
+  const double threshold = std::max(1e-12 * static_cast<double>(rows.size()), 10 * best_misfit);
+  if (!(best_misfit <= 1e-2 * static_cast<double>(rows.size()))) threshold_exceeded(best_misfit, reason);
   for (const double t : candidates) {
     const double m = misfit(t);
-    best_misfit = std::min(best_misfit, m);
-    if (!(m <= threshold)) continue;
+    if (!(m <= threshold) || !(best_misfit <= 1e-2 * static_cast<double>(rows.size()))) continue;
     bool duplicate = false;
     for (const auto& [other_misfit, other] : accepted) {
       duplicate = duplicate || std::abs(other - t) <= 1e-6 * std::max(1.0, std::abs(t));
@@ -151,7 +157,7 @@ std::vector<Eigen::VectorXd> consistent_null_vectors(const Eigen::MatrixXd& basi
     if (!duplicate) accepted.emplace_back(m, t);
   }
   if (accepted.empty()) {
-    *reason = "no point of the null space is consistent as monomials (misfit " + std::to_string(best_misfit) + ")";
+    threshold_exceeded(best_misfit, reason);
     return {};
   }
   std::sort(accepted.begin(), accepted.end());
@@ -233,7 +239,7 @@ std::vector<OffsetPolynomial> rank_constraints(const Eigen::MatrixXd& f, int ran
 }
 
 LinearizedOffsets solve_offsets_linearized(const std::vector<OffsetPolynomial>& constraints, int variables,
-                                           double tolerance) {
+                                           int expected_null, double tolerance) {
   LinearizedOffsets out;
   // Monomials whose coefficients cancel in every constraint (up to rounding) are not unknowns:
   // kept, their empty columns would add a spurious direction to the null space.
@@ -282,6 +288,15 @@ LinearizedOffsets solve_offsets_linearized(const std::vector<OffsetPolynomial>& 
   const Eigen::VectorXd& sigma = svd.singularValues();
   for (Eigen::Index k = 0; k < index; ++k) {
     if (k >= sigma.size() || !(sigma(k) > tolerance * sigma(0))) ++out.null_dimension;
+  }
+  if (expected_null > 0) {
+    if (out.null_dimension > expected_null) {
+      out.reason = "the linearized constraints leave a " + std::to_string(out.null_dimension) +
+                   "-dimensional null space, more than the case's " + std::to_string(expected_null) +
+                   ": degenerate input";
+      return out;
+    }
+    out.null_dimension = expected_null;  // noise lifts the smallest singular values off zero
   }
   const int q = out.null_dimension;
   out.gap = index > q ? sigma(index - q - 1) / sigma(0) : 0;

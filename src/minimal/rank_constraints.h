@@ -35,7 +35,10 @@ struct LinearizedOffsets {
   double gap = 0;             // smallest nonzero / largest singular value (the margin)
   std::string reason;         // when there is no solution
 };
+// `expected_null`: the null space's dimension for exact generic data of the case (0: detect it
+// with `tolerance`). With it, noisy data use the singular vectors closest to the null space,
+// and a null space larger than expected (beyond `tolerance`) is reported as degenerate input.
 LinearizedOffsets solve_offsets_linearized(const std::vector<OffsetPolynomial>& constraints, int variables,
-                                           double tolerance = 1e-10);
+                                           int expected_null = 0, double tolerance = 1e-10);
 
 }  // namespace tdoa::minimal

@@ -6,7 +6,7 @@ namespace tdoa {
 
 int tdoa_space_receivers_plane_senders_5r6s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                             std::string* reason) {
-  return minimal::solve_with_linearized_offsets(f, 2, false, 5, 6, solutions, reason);
+  return minimal::solve_with_linearized_offsets(f, 2, false, 5, 6, 5, solutions, reason);
 }
 
 }  // namespace tdoa
