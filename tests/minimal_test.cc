@@ -5,7 +5,9 @@
 
 #include <tdoa/compare.h>
 #include <tdoa/minimal.h>
+#include <tdoa/instance_io.h>
 #include <tdoa/minimal_cases.h>
+#include <tdoa/result_io.h>
 
 #include <gtest/gtest.h>
 
@@ -333,6 +335,22 @@ TEST(MinimalCases, TableIsConsistent) {
     EXPECT_FALSE(c.note.empty());
   }
   EXPECT_EQ(find_minimal_case("p3p"), nullptr);
+}
+
+TEST(MinimalCases, SolveMinimalOnTheBundledExample) {
+  const Instance instance = read_instance(std::string(TDOA_DATA_DIR) + "/plane-receivers.csv");
+  const Configuration truth = read_truth(std::string(TDOA_DATA_DIR) + "/plane-receivers.truth.json");
+  const MinimalCase* c = find_minimal_case(2, 3, 7, 4);
+  ASSERT_NE(c, nullptr);
+  const Result result = solve_minimal(instance, *c, *instance.eps);
+  ASSERT_EQ(result.status, "SOLVED") << result.message;
+  ASSERT_EQ(result.solutions.size(), 1u);
+  EXPECT_TRUE(result.solutions[0].verified);
+  EXPECT_LT(compare_configurations(result.solutions[0].configuration, truth).receiver_max, 1e-9);
+  // Gauge frame: receiver 1 at the origin, receiver 2 on the x-axis.
+  EXPECT_LT(result.solutions[0].configuration.receivers.col(0).norm(), 1e-15);
+  EXPECT_THROW(solve_minimal(instance, *find_minimal_case(2, 3, 6, 5), 1e-9), std::invalid_argument);
+  EXPECT_THROW(solve_minimal(instance, *find_minimal_case(2, 3, 9, 3), 1e-9), std::invalid_argument);
 }
 
 TEST(RankConstraints, VanishAtTheTruth) {
