@@ -8,6 +8,7 @@
 #include <tdoa/compare.h>
 #include <tdoa/far_field.h>
 #include <tdoa/far_field_refine.h>
+#include <tdoa/simulate.h>
 
 #include <Eigen/Dense>
 
@@ -20,17 +21,6 @@
 namespace tdoa {
 namespace {
 
-// Corners of a regular simplex of edge 1 (the paper's tetrahedron; a triangle in 2-D).
-Eigen::MatrixXd simplex(int dim) {
-  Eigen::MatrixXd corners(dim, dim + 1);
-  if (dim == 2) {
-    corners << 0, 1, 0.5, 0, 0, std::sqrt(3.0) / 2;
-  } else {
-    corners << 0, 1, 1, 0, 0, 1, 0, 1, 0, 0, 1, 1;
-    corners /= std::sqrt(2.0);
-  }
-  return corners;
-}
 
 struct FarFieldData {
   Eigen::MatrixXd positions, directions;
@@ -44,7 +34,7 @@ struct FarFieldData {
 FarFieldData random_data(sim::Random& random, int dim, int n, int m) {
   FarFieldData data;
   data.positions.resize(dim, n);
-  const Eigen::MatrixXd corners = simplex(dim);
+  const Eigen::MatrixXd corners = regular_simplex(dim);  // the paper's tetrahedron
   for (int i = 0; i < n; ++i) {
     data.positions.col(i) = i <= dim ? Eigen::VectorXd(corners.col(i)) : random.in_box(Eigen::VectorXd::Ones(dim));
   }

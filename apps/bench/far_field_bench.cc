@@ -145,9 +145,7 @@ struct PlaneWaves {
 PlaneWaves plane_waves(int n, int m, double sigma, std::uint64_t seed) {
   sim::Random random(seed);
   PlaneWaves p;
-  Eigen::MatrixXd corners(3, 4);
-  corners << 0, 1, 1, 0, 0, 1, 0, 1, 0, 0, 1, 1;
-  corners /= std::sqrt(2.0);
+  const Eigen::MatrixXd corners = regular_simplex(3);
   p.receivers.resize(3, n);
   for (int i = 0; i < n; ++i) p.receivers.col(i) = i < 4 ? Eigen::VectorXd(corners.col(i)) : random.in_box(Eigen::VectorXd::Ones(3));
   Eigen::MatrixXd directions(3, m);

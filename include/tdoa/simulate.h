@@ -31,6 +31,12 @@ enum class Setup {
   kRoom,
 };
 
+// Corners of a regular simplex with edge 1 (dim x (dim + 1); dim 2 or 3, else
+// std::invalid_argument): the triangle (0,0), (1,0),
+// (1/2, sqrt(3)/2), or the tetrahedron on alternate corners of a cube of side 1/sqrt(2). The
+// far-field setup's first receivers.
+Eigen::MatrixXd regular_simplex(int dim);
+
 const char* to_string(Setup setup);         // "unit-disc", "low-dimension", "far-field", "room"
 std::optional<Setup> parse_setup(const std::string& name);
 

@@ -62,19 +62,6 @@ Eigen::VectorXd in_subspace(sim::Random& random, int dim, int span) {
   return p;
 }
 
-// Corners of a regular simplex with edge 1: a triangle, or the tetrahedron on alternate corners
-// of a cube of side 1/sqrt(2).
-Eigen::MatrixXd regular_simplex(int dim) {
-  Eigen::MatrixXd corners(dim, dim + 1);
-  if (dim == 2) {
-    corners << 0, 1, 0.5, 0, 0, std::sqrt(3.0) / 2;
-  } else {
-    corners << 0, 1, 1, 0, 0, 1, 0, 1, 0, 0, 1, 1;
-    corners /= std::sqrt(2.0);
-  }
-  return corners;
-}
-
 // `value` rounded up to three significant digits, so that written tolerances read well.
 double round_up_3_digits(double value) {
   if (!(value > 0)) return value;
@@ -86,6 +73,18 @@ double round_up_3_digits(double value) {
 }
 
 }  // namespace
+
+Eigen::MatrixXd regular_simplex(int dim) {
+  if (dim != 2 && dim != 3) throw std::invalid_argument("regular_simplex: dim must be 2 or 3");
+  Eigen::MatrixXd corners(dim, dim + 1);
+  if (dim == 2) {
+    corners << 0, 1, 0.5, 0, 0, std::sqrt(3.0) / 2;
+  } else {
+    corners << 0, 1, 1, 0, 0, 1, 0, 1, 0, 0, 1, 1;
+    corners /= std::sqrt(2.0);
+  }
+  return corners;
+}
 
 const char* to_string(Setup setup) {
   switch (setup) {
