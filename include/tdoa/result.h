@@ -39,7 +39,7 @@ struct Solution {
   Configuration configuration;        // gauge frame, length units of the instance
   double max_residual = 0.0;          // max |t_ij - u_j - |M_i - S_j|/c| over heard entries
                                       // (far field: max |t_ij - (z_i . n_j + C_j)/c|)
-  bool verified = false;              // max_residual <= eps, checked by verify_configuration
+  bool verified = false;              // max_residual <= eps, checked by verify_solution
   std::optional<Box> box;             // searches: the enclosure of this solution's cluster
   std::int64_t box_count = 0;         // searches: how many boxes the cluster has
   std::vector<Box> boxes;             // searches with --boxes: every box of the cluster
