@@ -33,6 +33,7 @@ add_library(tdoa
   minimal/rank_constraints.cc
   minimal/lower_dimension_toa.cc
   minimal/linearized_offset_solver.cc
+  minimal/polish.cc
   minimal/plane_receivers_space_senders_7r4s.cc
   minimal/plane_receivers_space_senders_6r5s.cc
   minimal/plane_receivers_line_senders_5r3s.cc

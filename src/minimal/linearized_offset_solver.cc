@@ -1,6 +1,7 @@
 #include "minimal/linearized_offset_solver.h"
 
 #include "minimal/lower_dimension_toa.h"
+#include "minimal/polish.h"
 #include "minimal/rank_constraints.h"
 
 #include <algorithm>
@@ -12,6 +13,28 @@ namespace {
 int fail(std::string* reason, const std::string& why) {
   if (reason) *reason = why;
   return 0;
+}
+
+// The polish may drift along the gauge: move back to the documented frame (the lower set's span
+// on the first axes, receiver 1 at the origin of it, and for planar receivers receiver 2 on the
+// positive x-axis with receiver 3 at y >= 0), and the higher set's distances from the span >= 0.
+void restore_frame(int low, bool receivers_lower, MinimalSolution* s) {
+  const Eigen::VectorXd shift = s->receivers.col(0).head(low);
+  s->receivers.topRows(low).colwise() -= shift;
+  s->senders.topRows(low).colwise() -= shift;
+  if (receivers_lower && low == 2 && s->receivers.col(1).head(2).norm() > 0) {
+    const Eigen::Vector2d e = s->receivers.col(1).head(2).normalized();
+    Eigen::Matrix2d rotation;
+    rotation << e(0), e(1), -e(1), e(0);
+    if (s->receivers.cols() > 2 && (rotation * s->receivers.col(2).head(2))(1) < 0) rotation.row(1) *= -1;
+    s->receivers.topRows(2) = rotation * s->receivers.topRows(2);
+    s->senders.topRows(2) = rotation * s->senders.topRows(2);
+  } else if (receivers_lower && low == 1 && s->receivers(0, 1) < 0) {
+    s->receivers.row(0) *= -1;
+    s->senders.row(0) *= -1;
+  }
+  Eigen::MatrixXd& higher = receivers_lower ? s->senders : s->receivers;
+  higher.row(low) = higher.row(low).cwiseAbs();
 }
 
 }  // namespace
@@ -63,12 +86,10 @@ int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receiv
       s.receivers.topRows(low).colwise() -= shift;
     }
     s.offsets = scale * o;
-    for (Eigen::Index i = 0; i < f.rows(); ++i) {
-      for (Eigen::Index j = 0; j < f.cols(); ++j) {
-        const double r = f(i, j) - (s.receivers.col(i) - s.senders.col(j)).norm() - s.offsets(j);
-        s.max_residual = std::max(s.max_residual, std::abs(r));
-      }
-    }
+    // The constraints were solved as if exact: polish on the equations themselves, each set in
+    // its span (the lower set in `low` coordinates, the other in low + 1).
+    polish_minimal_solution(f, receivers_lower ? low : low + 1, receivers_lower ? low + 1 : low, &s);
+    restore_frame(low, receivers_lower, &s);
     // A solution that does not reproduce the data is degenerate input, not an answer.
     if (!(s.max_residual <= 1e-2 * scale)) {
       last_failure = "the reconstruction does not reproduce the data (max residual " +
