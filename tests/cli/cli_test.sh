@@ -144,6 +144,10 @@ expect 0 "tdoa_plane_receivers_space_senders_6r5s" -- "$tdoa" minimal --list
 expect 0 "wrote" -- "$tdoa" simulate --setup low-dimension --receiver-dim 2 --sender-dim 3 -n 6 -m 5 --seed 2 -o "$work/m65"
 expect 0 "^status SOLVED" -- "$tdoa" minimal "$work/m65.csv" -o "$work/m65.json"
 expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/m65.json" "$work/m65.truth.json" --max-error 1e-8
+expect 0 "wrote" -- "$tdoa" simulate --setup low-dimension --receiver-dim 2 --sender-dim 1 -n 5 -m 3 --seed 2 -o "$work/m53"
+expect 0 "tdoa_plane_receivers_line_senders_5r3s" -- "$tdoa" minimal "$work/m53.csv" -o "$work/m53.json"
+expect 0 "^PASS" -- "$tdoa" verify "$work/m53.csv" "$work/m53.json"
+expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/m53.json" "$work/m53.truth.json" --max-error 1e-8
 expect 4 "NOT_IMPLEMENTED" -- "$tdoa" minimal "$work/m65.csv" --case tdoa_plane_receivers_space_senders_9r3s
 expect 2 "needs 6 receivers and 5 senders, the instance has 7 and 4" -- "$tdoa" minimal "$data/plane-receivers.csv" --case tdoa_plane_receivers_space_senders_6r5s
 expect 0 "wrote" -- "$tdoa" simulate --setup low-dimension --receiver-dim 2 --sender-dim 3 -n 8 -m 4 --seed 2 -o "$work/m84"
