@@ -257,6 +257,42 @@ TEST(SpaceReceiversPlaneSenders, FiveBySixReturnsTheTruthAmongItsSolutions) {
   }
 }
 
+// Receivers on the x-axis of the unit square, senders in the square: the distance equations.
+TEST(LineReceiversPlaneSenders, FourByThreeReturnsTheTruthAmongItsSolutions) {
+  sim::Random random(43);
+  double worst = 0;
+  int total = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    Truth truth = plane_and_line(random, 3, 4);  // 3 "receivers" in the square, 4 on the x-axis
+    std::swap(truth.receivers, truth.senders);   // now 4 receivers on the line, 3 senders in the plane
+    truth.offsets.resize(3);
+    for (int j = 0; j < 3; ++j) truth.offsets(j) = random.uniform(-1, 1);
+    std::vector<MinimalSolution> solutions;
+    std::string reason;
+    const int count = tdoa_line_receivers_plane_senders_4r3s(truth.measurements(), &solutions, &reason);
+    ASSERT_GE(count, 1) << "trial " << trial << ": " << reason;
+    ASSERT_LE(count, 9);
+    total += count;
+    double best = std::numeric_limits<double>::infinity();
+    for (const MinimalSolution& s : solutions) {
+      EXPECT_LT(s.max_residual, 1e-6);
+      EXPECT_LT(s.receivers.bottomRows(2).norm(), 1e-12);
+      EXPECT_GE(s.senders.row(1).minCoeff(), 0);
+      Eigen::MatrixXd estimate(2, 7), expected(2, 7);
+      estimate.leftCols(4) = s.receivers.topRows(2);
+      estimate.rightCols(3) = s.senders.topRows(2);
+      expected.leftCols(4) = truth.receivers.topRows(2);
+      expected.rightCols(3) = truth.senders.topRows(2);
+      const RigidTransform map = best_rigid_transform(estimate, expected);
+      best = std::min(best, ((map.rotation * estimate).colwise() + map.translation - expected).colwise().norm().maxCoeff());
+    }
+    worst = std::max(worst, best);
+  }
+  std::printf("tdoa_line_receivers_plane_senders_4r3s: worst error %.3g, %.2f real solutions on average\n", worst,
+              total / 100.0);
+  EXPECT_LT(worst, 1e-5);
+}
+
 // How many solutions the linearized rank constraints have over the complex numbers, against
 // the paper's table: equal for (7,4), (5,3) and (5,6); the paper's (6,5) solver uses a minimal
 // subset of the constraints (10 solutions) where all of them give one; for (4,4) all 9

@@ -58,4 +58,11 @@ int tdoa_plane_receivers_line_senders_4r4s(const Eigen::MatrixXd& f, std::vector
 int tdoa_space_receivers_plane_senders_5r6s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                             std::string* reason = nullptr);
 
+// Receivers on a line, senders in a plane, 4 and 3: the rank constraints with the distance
+// equation det W = 0 (section 4.2), solved by the null space of their degree-5 Macaulay matrix
+// (9 complex solutions on random data; the paper counts 6). Each sender's side of the receivers'
+// line is not observable: the receivers are on the x-axis and every sender at y >= 0.
+int tdoa_line_receivers_plane_senders_4r3s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
+                                           std::string* reason = nullptr);
+
 }  // namespace tdoa

@@ -40,7 +40,8 @@ void restore_frame(int low, bool receivers_lower, MinimalSolution* s) {
 }  // namespace
 
 int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receivers_lower, int receivers, int senders,
-                                  int null_dimension, std::vector<MinimalSolution>* solutions, std::string* reason) {
+                                  int null_dimension, std::vector<MinimalSolution>* solutions, std::string* reason,
+                                  const OffsetConstraints& constraints) {
   solutions->clear();
   if (f.rows() != receivers || f.cols() != senders) {
     return fail(reason, "expected " + std::to_string(receivers) + " receivers x " + std::to_string(senders) +
@@ -53,7 +54,8 @@ int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receiv
   const Eigen::MatrixXd g = f / scale;
 
   const LinearizedOffsets offsets =
-      solve_offsets_linearized(rank_constraints(g, low), static_cast<int>(senders), null_dimension);
+      solve_offsets_linearized(constraints ? constraints(g) : rank_constraints(g, low), static_cast<int>(senders),
+                               null_dimension);
   if (offsets.solutions.empty()) return fail(reason, "offsets not determined: " + offsets.reason);
 
   std::string last_failure;

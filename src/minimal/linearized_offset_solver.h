@@ -2,7 +2,11 @@
 // constraints -> offsets -> distances -> the lower-dimension TOA step -> checked solution.
 #pragma once
 
+#include "minimal/offset_polynomial.h"
+
 #include <tdoa/minimal.h>
+
+#include <functional>
 
 namespace tdoa::minimal {
 
@@ -12,7 +16,11 @@ namespace tdoa::minimal {
 // than 1 % of the largest measurement are dropped as degenerate, and so are those more than 10
 // times worse than the best one (and above 1e-6 of the largest measurement): exact data
 // reproduce to rounding, noisy data by about the noise.
+// The constraints on the offsets of (unit-scaled) measurements; by default the rank constraints.
+using OffsetConstraints = std::function<std::vector<OffsetPolynomial>(const Eigen::MatrixXd& scaled)>;
+
 int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receivers_lower, int receivers, int senders,
-                                  int null_dimension, std::vector<MinimalSolution>* solutions, std::string* reason);
+                                  int null_dimension, std::vector<MinimalSolution>* solutions, std::string* reason,
+                                  const OffsetConstraints& constraints = {});
 
 }  // namespace tdoa::minimal

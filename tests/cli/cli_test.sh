@@ -148,6 +148,10 @@ expect 0 "wrote" -- "$tdoa" simulate --setup low-dimension --receiver-dim 2 --se
 expect 0 "tdoa_plane_receivers_line_senders_5r3s" -- "$tdoa" minimal "$work/m53.csv" -o "$work/m53.json"
 expect 0 "^PASS" -- "$tdoa" verify "$work/m53.csv" "$work/m53.json"
 expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/m53.json" "$work/m53.truth.json" --max-error 1e-8
+expect 0 "wrote" -- "$tdoa" simulate --setup low-dimension --receiver-dim 1 --sender-dim 2 -n 4 -m 3 --seed 2 -o "$work/m43"
+expect 0 "^status SOLVED" -- "$tdoa" minimal "$work/m43.csv" -o "$work/m43.json"
+expect 0 "^PASS" -- "$tdoa" verify "$work/m43.csv" "$work/m43.json"
+expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/m43.json" "$work/m43.truth.json" --max-error 1e-6
 expect 4 "NOT_IMPLEMENTED" -- "$tdoa" minimal "$work/m65.csv" --case tdoa_plane_receivers_space_senders_9r3s
 expect 2 "needs 6 receivers and 5 senders, the instance has 7 and 4" -- "$tdoa" minimal "$data/plane-receivers.csv" --case tdoa_plane_receivers_space_senders_6r5s
 expect 0 "wrote" -- "$tdoa" simulate --setup low-dimension --receiver-dim 2 --sender-dim 3 -n 8 -m 4 --seed 2 -o "$work/m84"
