@@ -261,8 +261,9 @@ TEST(FarFieldFailure, DirectionsOnACone) {
     const Eigen::Vector3d n = factored.col(j) / factored.col(j).norm();
     EXPECT_LT(std::abs(n.dot(report.cone * n)), 1e-9);
   }
-  // And the true directions lie on the same cone mapped back: no other quadric through them.
-  EXPECT_GT(report.cone.norm(), 0.5);
+  // Omega is a proper cone, not a quadric every direction satisfies: a direction off it misses it.
+  const Eigen::Vector3d off = Eigen::Vector3d(1, -2, 0.5).normalized();
+  EXPECT_GT(std::abs(off.dot(report.cone * off)), 1e-3);
 }
 
 // B's constraints all met by the hyperboloid diag(1, 1, -1): B is unique and indefinite.

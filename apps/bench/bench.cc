@@ -8,6 +8,7 @@
 //   tdoa-bench minimal    the minimal solvers' study of Ask et al. (minimal_bench.cc).
 #include "far_field_bench.h"
 #include "minimal_bench.h"
+#include "statistics.h"
 #include "search/band_test.h"
 
 #include <tdoa/configuration.h>
@@ -30,6 +31,7 @@
 namespace {
 
 using tdoa::Box;
+using tdoa::bench::median;
 using tdoa::SearchOptions;
 using tdoa::SearchResult;
 
@@ -50,13 +52,6 @@ double min_receiver_distance(const tdoa::Configuration& c) {
     for (int b = a + 1; b < c.num_receivers(); ++b) best = std::min(best, (c.receivers.col(a) - c.receivers.col(b)).norm());
   }
   return best;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t h = v.size() / 2;
-  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
 }
 
 struct ProtocolArgs {

@@ -9,6 +9,7 @@
 //                and LM errors, initializer failure rate.
 //   time         microseconds per call.
 #include "far_field_bench.h"
+#include "statistics.h"
 
 #include "simulate/random.h"
 
@@ -44,20 +45,6 @@ double mean_position_error(const Eigen::MatrixXd& estimate, const Eigen::MatrixX
   return ((t.rotation * estimate).colwise() + t.translation - truth).colwise().norm().mean();
 }
 
-double mean(const std::vector<double>& v) {
-  if (v.empty()) return std::nan("");
-  double s = 0;
-  for (const double x : v) s += x;
-  return s / static_cast<double>(v.size());
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t h = v.size() / 2;
-  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
-}
-
 // Near-field TDOA data of the paper's setup: distances c t_ij (speed 1).
 struct NearField {
   Eigen::MatrixXd distances;
@@ -89,18 +76,10 @@ FarFieldOptions options_with(FarFieldReduction reduction) {
 
 const char* reduction_name(FarFieldReduction r) { return r == FarFieldReduction::kFirstReceiver ? "first" : "centroid"; }
 
-std::ofstream open_csv(const Arguments& a, const std::string& name) {
-  std::filesystem::create_directories(a.out);
-  std::ofstream out(std::filesystem::path(a.out) / name);
-  if (!out) throw std::runtime_error("cannot write " + (std::filesystem::path(a.out) / name).string());
-  out.precision(6);
-  return out;
-}
-
 // Figs. 1 and 2: success and error of the factorization against the relative distance.
 void sweep_sizes(const Arguments& a, const std::vector<std::pair<int, int>>& sizes, const std::string& file,
                  const std::vector<FarFieldReduction>& reductions) {
-  std::ofstream csv = open_csv(a, file);
+  std::ofstream csv = open_csv(a.out, file);
   csv << "receivers,senders,distance,reduction,trials,solved,fitted,not_positive_definite,on_cone,rank_deficient,"
          "mean_error,median_error,mean_error_with_fitted\n";
   std::printf("%-6s %-9s %-9s %7s %8s %8s %12s %12s\n", "size", "distance", "reduce", "failed", "fitted", "NPD",
@@ -218,7 +197,7 @@ void convergence(const Arguments& a) {
       }
     }
   }
-  std::ofstream csv = open_csv(a, "convergence.csv");
+  std::ofstream csv = open_csv(a.out, "convergence.csv");
   csv << "method,iteration,median_error,mean_error,median_cost_excess\n";
   for (int k = 0; k < 3; ++k) {
     for (int i = 0; i <= kIterations; ++i) {
@@ -240,7 +219,7 @@ void convergence(const Arguments& a) {
 }
 
 void noise(const Arguments& a) {
-  std::ofstream csv = open_csv(a, "noise.csv");
+  std::ofstream csv = open_csv(a.out, "noise.csv");
   csv << "distance,sigma,trials,init_failed,init_first_error,init_centroid_error,lm_error,"
          "init_first_median,init_centroid_median,lm_median\n";
   const std::vector<double> sigmas = {0, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1};
@@ -286,7 +265,7 @@ double microseconds_per_call(F&& f, int calls) {
 }
 
 void timing(const Arguments& a) {
-  std::ofstream csv = open_csv(a, "time.csv");
+  std::ofstream csv = open_csv(a.out, "time.csv");
   csv << "what,microseconds\n";
   volatile double sink = 0;
   auto row = [&](const std::string& what, double us) {

@@ -4,6 +4,7 @@
 //   noise      mean and median error over 200 instances against Gaussian noise on f (their Fig. 2)
 //   time       microseconds per call
 #include "minimal_bench.h"
+#include "statistics.h"
 
 #include "simulate/random.h"
 
@@ -71,22 +72,8 @@ double best_error(const std::vector<MinimalSolution>& solutions, const Instance3
   return best;
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
-}
-
-std::ofstream open_csv(const Arguments& a, const std::string& name) {
-  std::filesystem::create_directories(a.out);
-  std::ofstream out(std::filesystem::path(a.out) / name);
-  if (!out) throw std::runtime_error("cannot write " + name);
-  out.precision(6);
-  return out;
-}
-
 void stability(const Arguments& a) {
-  std::ofstream csv = open_csv(a, "stability.csv");
+  std::ofstream csv = open_csv(a.out, "stability.csv");
   csv << "case,trial,error,solutions\n";
   std::printf("%-44s %8s %10s %10s %10s %10s %8s\n", "case", "failed", "median", "90 %", "99 %", "max", "real");
   for (const MinimalCase& c : minimal_cases()) {
@@ -111,7 +98,7 @@ void stability(const Arguments& a) {
 }
 
 void noise(const Arguments& a) {
-  std::ofstream csv = open_csv(a, "noise.csv");
+  std::ofstream csv = open_csv(a.out, "noise.csv");
   csv << "case,sigma,trials,failed,mean_error,median_error\n";
   const int trials = std::min(a.trials, 200);
   for (const MinimalCase& c : minimal_cases()) {
@@ -140,7 +127,7 @@ void noise(const Arguments& a) {
 }
 
 void timing(const Arguments& a) {
-  std::ofstream csv = open_csv(a, "time.csv");
+  std::ofstream csv = open_csv(a.out, "time.csv");
   csv << "case,microseconds\n";
   for (const MinimalCase& c : minimal_cases()) {
     if (!c.solver) continue;

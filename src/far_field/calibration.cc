@@ -1,9 +1,9 @@
+#include "far_field/metric.h"
+
 #include <tdoa/compare.h>
 #include <tdoa/far_field_calibration.h>
 #include <tdoa/refine.h>
 #include <tdoa/verify.h>
-
-#include <Eigen/SVD>
 
 #include <chrono>
 #include <cmath>
@@ -47,11 +47,6 @@ Solution to_solution(const Instance& instance, const FarFieldSolution& s, double
   solution.max_residual = report.max_residual;
   solution.verified = report.pass;
   return solution;
-}
-
-double inverse_condition(const Eigen::MatrixXd& directions) {
-  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(directions).singularValues();
-  return sigma(0) > 0 ? sigma(sigma.size() - 1) / sigma(0) : 0.0;
 }
 
 std::string refinement_text(FarFieldRefinement method, const FarFieldRefineSummary& summary) {
@@ -116,8 +111,8 @@ FarFieldCalibration calibrate_far_field(const Instance& instance, const FarField
     message += "; " + refinement_text(options.refinement, *out.refinement);
     // A lower cost can come from flattening the directions towards a plane while the positions
     // stretch along its normal (large noise): the geometry is then worse, not better.
-    const double before = inverse_condition(out.report.solutions.front().directions);
-    const double after = inverse_condition(solutions.front().directions);
+    const double before = far_field::inverse_condition(out.report.solutions.front().directions);
+    const double after = far_field::inverse_condition(solutions.front().directions);
     if (after < 0.1 * before && after < 0.05) {
       message += "; but the refinement flattened the directions (smallest singular value " + std::to_string(after) +
                  " of the largest, " + std::to_string(before) + " before): positions along their normal are poorly "

@@ -119,12 +119,12 @@ Eigen::MatrixXd refine_metric_factor(const Eigen::MatrixXd& directions, Eigen::M
   return factor;
 }
 
-double inverse_condition(const Eigen::MatrixXd& factor) {
-  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(factor).singularValues();
+}  // namespace
+
+double inverse_condition(const Eigen::MatrixXd& matrix) {
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(matrix).singularValues();
   return sigma(0) > 0 ? sigma(sigma.size() - 1) / sigma(0) : 0.0;
 }
-
-}  // namespace
 
 Eigen::MatrixXd fit_metric_factor(const Eigen::MatrixXd& directions, const Eigen::MatrixXd& metric) {
   const int dim = static_cast<int>(directions.rows());

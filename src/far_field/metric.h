@@ -28,6 +28,9 @@ struct MetricEstimate {
 // Needs at least symmetric_size(dim) columns.
 MetricEstimate estimate_metric(const Eigen::MatrixXd& directions, double cone_tolerance);
 
+// Smallest over largest singular value (0 for a zero matrix): how far from rank deficient.
+double inverse_condition(const Eigen::MatrixXd& matrix);
+
 // A (upper triangular) with A^T A = B, when B is positive definite.
 std::optional<Eigen::MatrixXd> factor_metric(const Eigen::MatrixXd& metric);
 
