@@ -36,6 +36,7 @@ add_library(tdoa
   minimal/polish.cc
   minimal/distance_constraints.cc
   minimal/line_receivers_plane_senders_4r3s.cc
+  minimal/line_receivers_plane_senders_5r2s.cc
   minimal/plane_receivers_space_senders_7r4s.cc
   minimal/plane_receivers_space_senders_6r5s.cc
   minimal/plane_receivers_line_senders_5r3s.cc

@@ -65,4 +65,11 @@ int tdoa_space_receivers_plane_senders_5r6s(const Eigen::MatrixXd& f, std::vecto
 int tdoa_line_receivers_plane_senders_4r3s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                            std::string* reason = nullptr);
 
+// Receivers on a line, senders in a plane, 5 and 2: no rank constraints (the compacted matrix
+// is 4 x 1); the 4 distance equations (minors of W, degree 4 in the 2 offsets) solved by the null
+// space of their degree-6 Macaulay matrix: 9 complex solutions on random data (the paper
+// counts 10 for its reference's formulation). Frame and mirror as for the (4, 3) case.
+int tdoa_line_receivers_plane_senders_5r2s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
+                                           std::string* reason = nullptr);
+
 }  // namespace tdoa

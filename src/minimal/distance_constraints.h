@@ -11,12 +11,21 @@
 
 namespace tdoa::minimal {
 
-// Receivers on a line (the lower set), senders spanning a plane. With r~_i(o) = F^_i1 (affine in
-// the offsets), r_i = lambda r~_i for one unknown scale, and sender 0's distances give
-// d_i0^2 - d_00^2 = H r~_i^2 - 2 b r~_i with H = lambda^2 and b = lambda p_0, i = 1..k-1: the
-// matrix W(o) with rows (r~_i^2, -2 r~_i, -(d_i0^2 - d_00^2)) has the null vector (H, b, 1), so
-// all its 3 x 3 minors vanish (degree 4 in the offsets).
-std::vector<OffsetPolynomial> line_distance_constraints(const Eigen::MatrixXd& f);
+// One set spans `low` dimensions (1 or 2), the other low + 1; f is k x n (receivers x senders,
+// unit-scaled). Say the receivers are the lower set. The first `low` columns of the compacted
+// matrix F^(o) (affine in the offsets) give r~_i(o) with r_i = L r~_i (receiver 0 at the origin)
+// for one unknown invertible L, and sender 0's distances give
+//   d_i0^2 - d_00^2 = r~_i^T H r~_i - 2 b^T r~_i,   H = L^T L, b = L^T s_0,   i = 1..k-1,
+// linear in the low (low + 3) / 2 unknowns of H and b. So the matrix W(o) with rows
+// (the monomials of r~_i^T H r~_i, -2 r~_i, -(d_i0^2 - d_00^2)) has a null vector and all its
+// maximal minors vanish. With d = f - o, d_i0^2 - d_00^2 is affine in o_0 here; when the senders
+// are the lower set the roles swap (rows of F^, receiver 0's distances d_0j^2 - d_00^2, which are
+// quadratic in o_0 and o_j). Degree of a minor: 2 low (low + 1) / 2 + low + (1 or 2).
+std::vector<OffsetPolynomial> distance_constraints(const Eigen::MatrixXd& f, int low, bool receivers_lower);
+
+// Every maximal (columns x columns) minor of a tall matrix of polynomials, each row subset in
+// increasing order; expanded along the columns with the sub-minors shared between minors.
+std::vector<OffsetPolynomial> maximal_minors(const std::vector<std::vector<OffsetPolynomial>>& matrix);
 
 // Every constraint multiplied by every monomial that keeps its degree at most `degree`.
 std::vector<OffsetPolynomial> macaulay_expand(const std::vector<OffsetPolynomial>& constraints, int degree);

@@ -13,7 +13,7 @@ int tdoa_line_receivers_plane_senders_4r3s(const Eigen::MatrixXd& f, std::vector
                                            std::string* reason) {
   const auto constraints = [](const Eigen::MatrixXd& g) {
     std::vector<minimal::OffsetPolynomial> all = minimal::rank_constraints(g, 1);
-    for (auto& p : minimal::line_distance_constraints(g)) all.push_back(std::move(p));
+    for (auto& p : minimal::distance_constraints(g, 1, true)) all.push_back(std::move(p));
     return minimal::macaulay_expand(all, 5);
   };
   return minimal::solve_with_linearized_offsets(f, 1, true, 4, 3, 9, solutions, reason, constraints);

@@ -104,9 +104,9 @@ int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receiv
   if (solutions->empty()) return fail(reason, last_failure);
   std::sort(solutions->begin(), solutions->end(),
             [](const MinimalSolution& a, const MinimalSolution& b) { return a.max_residual < b.max_residual; });
-  // Exact data reproduce to rounding: then a candidate missing them by 1e-6 is spurious. Noisy
+  // Exact data reproduce to rounding: then a candidate missing them by 1e-8 is spurious. Noisy
   // data reproduce to about the noise: candidates much worse than the best are dropped.
-  const double keep = std::max(1e-6 * scale, 10 * solutions->front().max_residual);
+  const double keep = std::max(1e-8 * scale, 10 * solutions->front().max_residual);
   while (solutions->size() > 1 && solutions->back().max_residual > keep) solutions->pop_back();
   return static_cast<int>(solutions->size());
 }

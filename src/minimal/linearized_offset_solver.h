@@ -14,7 +14,7 @@ namespace tdoa::minimal {
 // `receivers_lower`. f is k x n. Returns the number of solutions (at most 2).
 // `null_dimension` is the case's (see rank_constraints.h). Candidates that miss the data by more
 // than 1 % of the largest measurement are dropped as degenerate, and so are those more than 10
-// times worse than the best one (and above 1e-6 of the largest measurement): exact data
+// times worse than the best one (and above 1e-8 of the largest measurement): exact data
 // reproduce to rounding, noisy data by about the noise.
 // The constraints on the offsets of (unit-scaled) measurements; by default the rank constraints.
 using OffsetConstraints = std::function<std::vector<OffsetPolynomial>(const Eigen::MatrixXd& scaled)>;
