@@ -35,12 +35,14 @@ add_library(tdoa
   minimal/linearized_offset_solver.cc
   minimal/polish.cc
   minimal/distance_constraints.cc
+  minimal/action_matrix.cc
   minimal/line_receivers_plane_senders_4r3s.cc
   minimal/line_receivers_plane_senders_5r2s.cc
   minimal/plane_receivers_space_senders_7r4s.cc
   minimal/plane_receivers_space_senders_6r5s.cc
   minimal/plane_receivers_line_senders_5r3s.cc
   minimal/plane_receivers_line_senders_4r4s.cc
+  minimal/plane_receivers_line_senders_3r5s.cc
   minimal/space_receivers_plane_senders_5r6s.cc
   minimal/minimal_cases.cc
 )

@@ -32,6 +32,8 @@ struct Truth {
   }
 };
 
+double closest_pair(const Eigen::MatrixXd& points);
+
 // Receivers uniform in the unit square (z = 0), senders in the unit cube (or square).
 Truth plane_and_space(sim::Random& random, int k, int n, bool senders_in_plane = false) {
   Truth t;
@@ -205,6 +207,47 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Case{"tdoa_plane_receivers_line_senders_5r3s", 5, 3, tdoa_plane_receivers_line_senders_5r3s},
                       Case{"tdoa_plane_receivers_line_senders_4r4s", 4, 4, tdoa_plane_receivers_line_senders_4r4s}),
     case_name);
+
+// (3,5): several real solutions reproduce the data; the truth is among them.
+TEST(PlaneReceiversLineSenders, ThreeByFiveReturnsTheTruthAmongItsSolutions) {
+  sim::Random random(35);
+  double worst = 0;
+  int total = 0, accurate = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    Truth truth;
+    do {
+      truth = plane_and_line(random, 3, 5);
+    } while (closest_pair(truth.receivers) < 0.05 || closest_pair(truth.senders) < 0.05);  // not degenerate
+    std::vector<MinimalSolution> solutions;
+    std::string reason;
+    const int count = tdoa_plane_receivers_line_senders_3r5s(truth.measurements(), &solutions, &reason);
+    ASSERT_GE(count, 1) << "trial " << trial << ": " << reason;
+    ASSERT_LE(count, 13);
+    total += count;
+    double best = std::numeric_limits<double>::infinity();
+    for (const MinimalSolution& s : solutions) {
+      EXPECT_LT(s.max_residual, 1e-6);
+      // Senders on the x-axis, receivers at y >= 0, receiver 1 at x = 0.
+      EXPECT_LT(s.senders.bottomRows(2).norm(), 1e-12);
+      EXPECT_GE(s.receivers.row(1).minCoeff(), 0);
+      EXPECT_LT(std::abs(s.receivers(0, 0)), 1e-12);
+      Eigen::MatrixXd estimate(2, 8), expected(2, 8);
+      estimate.leftCols(3) = s.receivers.topRows(2);
+      estimate.rightCols(5) = s.senders.topRows(2);
+      expected.leftCols(3) = truth.receivers.topRows(2);
+      expected.rightCols(5) = truth.senders.topRows(2);
+      const RigidTransform map = best_rigid_transform(estimate, expected);
+      best = std::min(best, std::max(((map.rotation * estimate).colwise() + map.translation - expected).colwise().norm().maxCoeff(),
+                                     (s.offsets - truth.offsets).cwiseAbs().maxCoeff()));
+    }
+    if (best < 1e-6) ++accurate;
+    worst = std::max(worst, best);
+  }
+  std::printf("tdoa_plane_receivers_line_senders_3r5s: worst error %.3g, %d of 100 within 1e-6, %.2f real solutions on average\n",
+              worst, accurate, total / 100.0);
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_GE(accurate, 95);
+}
 
 // Receivers in the unit cube (or square), senders in the unit square z = 0.
 Truth space_and_plane(sim::Random& random, int k, int n, bool receivers_in_plane) {

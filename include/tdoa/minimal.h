@@ -72,4 +72,11 @@ int tdoa_line_receivers_plane_senders_4r3s(const Eigen::MatrixXd& f, std::vector
 int tdoa_line_receivers_plane_senders_5r2s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                            std::string* reason = nullptr);
 
+// Receivers in a plane, senders on a line, 3 and 5: the rank constraints solved in closed form
+// in two unknowns (offset 1 and the ratio of the receivers' rows), then the 4 distance equations
+// (degree 8) by an action matrix: 13 complex solutions on random data (the paper counts 16 for
+// its formulation). Frame and mirror as for the (5, 3) case.
+int tdoa_plane_receivers_line_senders_3r5s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
+                                           std::string* reason = nullptr);
+
 }  // namespace tdoa

@@ -8,13 +8,16 @@
 
 namespace tdoa::minimal {
 
-std::vector<OffsetPolynomial> distance_constraints(const Eigen::MatrixXd& f, int low, bool receivers_lower) {
+std::vector<OffsetPolynomial> distance_constraints(const Eigen::MatrixXd& f, int low, bool receivers_lower,
+                                                  int first_axis) {
   const int variables = static_cast<int>(f.cols());
   const auto compacted = compacted_measurements(f);  // (k-1) x (n-1)
   const std::size_t rows = receivers_lower ? compacted.size() : (compacted.empty() ? 0 : compacted[0].size());
+  const std::size_t axes = receivers_lower ? (compacted.empty() ? 0 : compacted[0].size()) : compacted.size();
+  if (first_axis < 0 || static_cast<std::size_t>(first_axis + low) > axes) return {};
   const auto entry = [&](std::size_t lower_index, int axis) -> const OffsetPolynomial& {
-    return receivers_lower ? compacted[lower_index][static_cast<std::size_t>(axis)]
-                           : compacted[static_cast<std::size_t>(axis)][lower_index];
+    const auto a = static_cast<std::size_t>(first_axis + axis);
+    return receivers_lower ? compacted[lower_index][a] : compacted[a][lower_index];
   };
   // d_ab^2 = g_ab + o_b^2 with g_ab = f_ab^2 - 2 f_ab o_b.
   const auto squared_distance = [&](Eigen::Index i, Eigen::Index j) {

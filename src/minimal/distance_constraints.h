@@ -21,7 +21,11 @@ namespace tdoa::minimal {
 // maximal minors vanish. With d = f - o, d_i0^2 - d_00^2 is affine in o_0 here; when the senders
 // are the lower set the roles swap (rows of F^, receiver 0's distances d_0j^2 - d_00^2, which are
 // quadratic in o_0 and o_j). Degree of a minor: 2 low (low + 1) / 2 + low + (1 or 2).
-std::vector<OffsetPolynomial> distance_constraints(const Eigen::MatrixXd& f, int low, bool receivers_lower);
+// `first_axis` picks which columns (rows) of F^ serve as r~: columns first_axis.. first_axis +
+// low - 1. Each choice has its own spurious solutions, where those columns vanish (W then loses
+// rank whatever the data): with several choices together only the true ones are common.
+std::vector<OffsetPolynomial> distance_constraints(const Eigen::MatrixXd& f, int low, bool receivers_lower,
+                                                  int first_axis = 0);
 
 // Every maximal (columns x columns) minor of a tall matrix of polynomials, each row subset in
 // increasing order; expanded along the columns with the sub-minors shared between minors.

@@ -42,6 +42,16 @@ void restore_frame(int low, bool receivers_lower, MinimalSolution* s) {
 int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receivers_lower, int receivers, int senders,
                                   int null_dimension, std::vector<MinimalSolution>* solutions, std::string* reason,
                                   const OffsetConstraints& constraints) {
+  const OffsetSolver linearized = [&](const Eigen::MatrixXd& g) {
+    const LinearizedOffsets offsets = solve_offsets_linearized(constraints ? constraints(g) : rank_constraints(g, low),
+                                                               static_cast<int>(senders), null_dimension);
+    return OffsetCandidates{offsets.solutions, offsets.reason};
+  };
+  return solve_from_offsets(f, low, receivers_lower, receivers, senders, linearized, solutions, reason);
+}
+
+int solve_from_offsets(const Eigen::MatrixXd& f, int low, bool receivers_lower, int receivers, int senders,
+                       const OffsetSolver& offset_solver, std::vector<MinimalSolution>* solutions, std::string* reason) {
   solutions->clear();
   if (f.rows() != receivers || f.cols() != senders) {
     return fail(reason, "expected " + std::to_string(receivers) + " receivers x " + std::to_string(senders) +
@@ -53,13 +63,11 @@ int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receiv
   if (!(scale > 0)) return fail(reason, "all measurements are zero");
   const Eigen::MatrixXd g = f / scale;
 
-  const LinearizedOffsets offsets =
-      solve_offsets_linearized(constraints ? constraints(g) : rank_constraints(g, low), static_cast<int>(senders),
-                               null_dimension);
-  if (offsets.solutions.empty()) return fail(reason, "offsets not determined: " + offsets.reason);
+  const OffsetCandidates offsets = offset_solver(g);
+  if (offsets.offsets.empty()) return fail(reason, "offsets not determined: " + offsets.reason);
 
   std::string last_failure;
-  for (const Eigen::VectorXd& o : offsets.solutions) {
+  for (const Eigen::VectorXd& o : offsets.offsets) {
     const Eigen::MatrixXd d = g.rowwise() - o.transpose();
     if (d.minCoeff() < -1e-2) {
       last_failure = "the offsets imply a negative distance: no real solution";
@@ -104,6 +112,14 @@ int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receiv
   if (solutions->empty()) return fail(reason, last_failure);
   std::sort(solutions->begin(), solutions->end(),
             [](const MinimalSolution& a, const MinimalSolution& b) { return a.max_residual < b.max_residual; });
+  // Candidates that polished to the same offsets are one solution (the TOA step is unique).
+  std::vector<MinimalSolution> distinct;
+  for (MinimalSolution& s : *solutions) {
+    bool seen = false;
+    for (const MinimalSolution& d : distinct) seen = seen || (d.offsets - s.offsets).cwiseAbs().maxCoeff() <= 1e-7 * scale;
+    if (!seen) distinct.push_back(std::move(s));
+  }
+  *solutions = std::move(distinct);
   // Exact data reproduce to rounding: then a candidate missing them by 1e-8 is spurious. Noisy
   // data reproduce to about the noise: candidates much worse than the best are dropped.
   const double keep = std::max(1e-8 * scale, 10 * solutions->front().max_residual);

@@ -23,4 +23,15 @@ int solve_with_linearized_offsets(const Eigen::MatrixXd& f, int low, bool receiv
                                   int null_dimension, std::vector<MinimalSolution>* solutions, std::string* reason,
                                   const OffsetConstraints& constraints = {});
 
+// The same pipeline for a case that finds its candidate offsets (of the unit-scaled
+// measurements) its own way; an empty list with a reason when there are none.
+struct OffsetCandidates {
+  std::vector<Eigen::VectorXd> offsets;
+  std::string reason;
+};
+using OffsetSolver = std::function<OffsetCandidates(const Eigen::MatrixXd& scaled)>;
+
+int solve_from_offsets(const Eigen::MatrixXd& f, int low, bool receivers_lower, int receivers, int senders,
+                       const OffsetSolver& offset_solver, std::vector<MinimalSolution>* solutions, std::string* reason);
+
 }  // namespace tdoa::minimal

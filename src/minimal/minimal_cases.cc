@@ -31,7 +31,8 @@ const std::vector<MinimalCase>& minimal_cases() {
        "rank constraints, linear in their monomials up to one parameter"},
       {"tdoa_plane_receivers_line_senders_4r4s", 2, 1, 4, 4, 5, tdoa_plane_receivers_line_senders_4r4s,
        "rank constraints, linear in their monomials up to one parameter (the paper counts 5 solutions)"},
-      {"tdoa_plane_receivers_line_senders_3r5s", 2, 1, 3, 5, 16, {}, "needs the distance equations; not implemented yet"},
+      {"tdoa_plane_receivers_line_senders_3r5s", 2, 1, 3, 5, 16, tdoa_plane_receivers_line_senders_3r5s,
+       "rank constraints in closed form, distance equations by an action matrix (13 complex solutions)"},
   };
   return cases;
 }
