@@ -39,6 +39,7 @@ add_library(tdoa
   minimal/line_receivers_plane_senders_4r3s.cc
   minimal/line_receivers_plane_senders_5r2s.cc
   minimal/plane_receivers_space_senders_7r4s.cc
+  minimal/plane_receivers_space_senders_9r3s.cc
   minimal/plane_receivers_space_senders_6r5s.cc
   minimal/plane_receivers_line_senders_5r3s.cc
   minimal/plane_receivers_line_senders_4r4s.cc

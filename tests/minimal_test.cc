@@ -208,6 +208,41 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"tdoa_plane_receivers_line_senders_4r4s", 4, 4, tdoa_plane_receivers_line_senders_4r4s}),
     case_name);
 
+// (9,3): 75 complex solutions from a large template; the truth is among the returned ones.
+TEST(PlaneReceiversSpaceSenders, NineByThreeReturnsTheTruthAmongItsSolutions) {
+  sim::Random random(93);
+  double worst = 0;
+  int total = 0, accurate = 0;
+  const int trials = 12;  // half a second each
+  for (int trial = 0; trial < trials; ++trial) {
+    Truth truth;
+    do {
+      truth = plane_and_space(random, 9, 3);
+    } while (closest_pair(truth.receivers) < 0.05 || closest_pair(truth.senders) < 0.05);  // not degenerate
+    std::vector<MinimalSolution> solutions;
+    std::string reason;
+    const int count = tdoa_plane_receivers_space_senders_9r3s(truth.measurements(), &solutions, &reason);
+    ASSERT_GE(count, 1) << "trial " << trial << ": " << reason;
+    total += count;
+    double best = std::numeric_limits<double>::infinity();
+    for (const MinimalSolution& s : solutions) {
+      EXPECT_LT(s.max_residual, 1e-6);
+      EXPECT_LT(s.receivers.col(0).norm(), 1e-12);
+      EXPECT_LT(std::abs(s.receivers(1, 1)), 1e-12);
+      EXPECT_EQ(s.receivers.row(2).norm(), 0);
+      EXPECT_GE(s.senders.row(2).minCoeff(), 0);
+      const Errors e = errors_of(s, truth);
+      best = std::min(best, std::max({e.receivers, e.senders, e.offsets}));
+    }
+    if (best < 1e-6) ++accurate;
+    worst = std::max(worst, best);
+  }
+  std::printf("tdoa_plane_receivers_space_senders_9r3s: worst error %.3g, %d of %d within 1e-6, %.2f real solutions on average\n",
+              worst, accurate, trials, static_cast<double>(total) / trials);
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_GE(accurate, trials - 1);
+}
+
 // (3,5): several real solutions reproduce the data; the truth is among them.
 TEST(PlaneReceiversLineSenders, ThreeByFiveReturnsTheTruthAmongItsSolutions) {
   sim::Random random(35);

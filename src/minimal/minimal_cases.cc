@@ -11,7 +11,8 @@ namespace tdoa {
 
 const std::vector<MinimalCase>& minimal_cases() {
   static const std::vector<MinimalCase> cases = {
-      {"tdoa_plane_receivers_space_senders_9r3s", 2, 3, 9, 3, 75, {}, "needs the distance equations; not implemented yet"},
+      {"tdoa_plane_receivers_space_senders_9r3s", 2, 3, 9, 3, 75, tdoa_plane_receivers_space_senders_9r3s,
+       "distance equations (minors of W) by an action matrix, degree-14 template (75 complex solutions)"},
       {"tdoa_plane_receivers_space_senders_7r4s", 2, 3, 7, 4, 1, tdoa_plane_receivers_space_senders_7r4s,
        "rank constraints linear in their monomials"},
       {"tdoa_plane_receivers_space_senders_6r5s", 2, 3, 6, 5, 10, tdoa_plane_receivers_space_senders_6r5s,

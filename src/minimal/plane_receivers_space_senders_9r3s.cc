@@ -1,0 +1,32 @@
+// Case (9, 3) of Ask, Kuang & Astrom: 9 receivers in a plane, 3 senders in space.
+//
+// The compacted matrix is 8 x 2: no rank constraints. The distance equations (the 28 maximal
+// minors of the 8 x 6 matrix W, degree 9 in the 3 offsets) have 75 solutions, as the paper
+// says: a Groebner basis over a prime field (docs/minimal/count_solutions.py) finds 75 standard
+// monomials, all of degree <= 6. The system also vanishes on three lines at infinity (where
+// two offsets dominate the third, the points r~_i degenerate), which is why the null space of
+// its Macaulay matrix grows with the degree; the action matrix of an elimination template does
+// not see them. Template: every minor times the monomials up to degree 14 (3360 x 680 here),
+// basis chosen among the monomials of degree <= 6, multiplication by o_1.
+#include "minimal/action_matrix.h"
+#include "minimal/distance_constraints.h"
+#include "minimal/linearized_offset_solver.h"
+
+namespace tdoa {
+
+int tdoa_plane_receivers_space_senders_9r3s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
+                                            std::string* reason) {
+  const minimal::OffsetSolver offsets = [](const Eigen::MatrixXd& g) {
+    minimal::ActionMatrixOptions options;
+    options.degree = 14;
+    options.basis_degree = 6;
+    options.solutions = 75;
+    options.action_variable = 0;
+    const minimal::ActionMatrixRoots roots =
+        minimal::solve_by_action_matrix(minimal::distance_constraints(g, 2, true), 3, options);
+    return minimal::OffsetCandidates{roots.real, roots.reason};
+  };
+  return minimal::solve_from_offsets(f, 2, true, 9, 3, offsets, solutions, reason);
+}
+
+}  // namespace tdoa
