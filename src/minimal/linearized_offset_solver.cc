@@ -63,6 +63,13 @@ int solve_from_offsets(const Eigen::MatrixXd& f, int low, bool receivers_lower, 
   if (!(scale > 0)) return fail(reason, "all measurements are zero");
   const Eigen::MatrixXd g = f / scale;
 
+  // An exactly determined case has as many equations as unknowns: each real solution
+  // reproduces even noisy data to rounding, and a candidate that does not is no solution. The
+  // cases with one equation more fit noisy data only approximately.
+  const int higher = receivers_lower ? senders : receivers, lower = receivers_lower ? receivers : senders;
+  const int gauge = low == 1 ? 1 : 3;  // motions of the lower set's span that keep the frame
+  const int unknowns = low * lower + (low + 1) * higher - gauge + senders;
+  const double tolerance = unknowns == receivers * senders ? 1e-6 : 1e-2;
   const OffsetCandidates offsets = offset_solver(g);
   if (offsets.offsets.empty()) return fail(reason, "offsets not determined: " + offsets.reason);
 
@@ -101,7 +108,7 @@ int solve_from_offsets(const Eigen::MatrixXd& f, int low, bool receivers_lower, 
     polish_minimal_solution(f, receivers_lower ? low : low + 1, receivers_lower ? low + 1 : low, &s);
     restore_frame(low, receivers_lower, &s);
     // A solution that does not reproduce the data is degenerate input, not an answer.
-    if (!(s.max_residual <= 1e-2 * scale)) {
+    if (!(s.max_residual <= tolerance * scale)) {
       last_failure = "the reconstruction does not reproduce the data (max residual " +
                      std::to_string(s.max_residual / scale) +
                      " of the largest measurement): the input is degenerate or does not fit this case";
