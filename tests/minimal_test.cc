@@ -1,6 +1,8 @@
 // Minimal solvers for receivers and senders of different dimension (Ask, Kuang & Astrom),
 // on the paper's section 6.1 data: sensors in [0, 1]^3 meeting each case's dimensions.
+#include "minimal/action_matrix.h"
 #include "minimal/distance_constraints.h"
+#include "minimal/plane_receivers_line_senders_3r5s.h"
 #include "minimal/rank_constraints.h"
 #include "simulate/random.h"
 
@@ -10,9 +12,11 @@
 #include <tdoa/minimal_cases.h>
 #include <tdoa/result_io.h>
 
+#include <Eigen/QR>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <functional>
 #include <set>
@@ -401,7 +405,7 @@ TEST_P(LineReceiversPlaneSenders, ReturnTheTruthAmongTheirSolutions) {
 
 INSTANTIATE_TEST_SUITE_P(
     DistanceEquations, LineReceiversPlaneSenders,
-    ::testing::Values(LineCase{"tdoa_line_receivers_plane_senders_4r3s", 4, 3, 9, tdoa_line_receivers_plane_senders_4r3s},
+    ::testing::Values(LineCase{"tdoa_line_receivers_plane_senders_4r3s", 4, 3, 6, tdoa_line_receivers_plane_senders_4r3s},
                       LineCase{"tdoa_line_receivers_plane_senders_5r2s", 5, 2, 9, tdoa_line_receivers_plane_senders_5r2s}),
     [](const ::testing::TestParamInfo<LineCase>& param) {
       return std::to_string(param.param.receivers) + "r" + std::to_string(param.param.senders) + "s";
@@ -441,40 +445,156 @@ TEST(RankConstraints, SolutionCountsAgainstTheTable) {
   }
 }
 
-// The same for the cases solved with the distance equations (receivers on a line, senders in a
-// plane), through their Macaulay matrices: 9 solutions for (4,3) (the paper: 6) and 9 for (5,2)
-// (the paper: 10). Both null spaces stay at 9 as the degree grows, so none is at infinity.
-TEST(DistanceConstraints, SolutionCountsAgainstTheTable) {
-  struct Expected {
-    int receivers, senders, degree, count;
-  };
-  for (const Expected& e : {Expected{4, 3, 5, 9}, Expected{4, 3, 7, 9}, Expected{5, 2, 6, 9}, Expected{5, 2, 8, 9}}) {
-    sim::Random random(static_cast<std::uint64_t>(7 * e.receivers + e.senders + e.degree));
-    for (int trial = 0; trial < 5; ++trial) {
-      Truth t;
-      t.receivers = Eigen::MatrixXd::Zero(3, e.receivers);
-      t.senders = Eigen::MatrixXd::Zero(3, e.senders);
-      t.offsets.resize(e.senders);
-      for (int i = 0; i < e.receivers; ++i) t.receivers(0, i) = random.uniform(0, 1);
-      for (int j = 0; j < e.senders; ++j) {
-        t.senders(0, j) = random.uniform(0, 1);
-        t.senders(1, j) = random.uniform(0, 1);
-        t.offsets(j) = random.uniform(-1, 1);
-      }
-      const Eigen::MatrixXd measured = t.measurements();
-      const double scale = measured.maxCoeff();
-      const Eigen::MatrixXd f = measured / scale;
-      const Eigen::VectorXd offsets = t.offsets / scale;
-      std::vector<minimal::OffsetPolynomial> constraints = minimal::rank_constraints(f, 1);
-      for (auto& p : minimal::distance_constraints(f, 1, true)) constraints.push_back(std::move(p));
-      const auto result = minimal::solve_offsets_linearized(minimal::macaulay_expand(constraints, e.degree), e.senders);
-      EXPECT_EQ(result.null_dimension, e.count) << e.receivers << " x " << e.senders << " degree " << e.degree;
-      double best = std::numeric_limits<double>::infinity();
-      for (const Eigen::VectorXd& o : result.solutions) best = std::min(best, (o - offsets).norm());
-      // Before the polish: the eigenvectors of a 9-dimensional null space of degree-8 monomials
-      // carry 1e-9 to 2e-5 of error here (the solver polishes them to rounding).
-      EXPECT_LT(best, 1e-4) << e.receivers << " x " << e.senders << ": " << result.reason;
+// The cases solved with the distance equations, against the counts of a Groebner basis over a
+// prime field (docs/minimal/count_solutions.py): (4,3) 6 (the paper: 6), (5,2) 9 (10), (3,5) 13
+// in its (o_0, mu) chart (16), (9,3) 75 (75). Each action matrix finds that many complex roots
+// that refine (Newton) to different roots of the system, the truth among them.
+double relative_residual(const std::vector<minimal::OffsetPolynomial>& system, const Eigen::VectorXcd& root) {
+  double worst = 0;
+  for (const minimal::OffsetPolynomial& p : system) {
+    std::complex<double> value = 0;
+    double size = 0;
+    for (const auto& [e, c] : p.terms()) {
+      std::complex<double> term = c;
+      for (std::size_t v = 0; v < e.size(); ++v) term *= std::pow(root(static_cast<Eigen::Index>(v)), e[v]);
+      value += term;
+      size += std::abs(term);
     }
+    worst = std::max(worst, std::abs(value) / std::max(size, 1e-300));
+  }
+  return worst;
+}
+
+// Gauss-Newton over the complex numbers: an approximate root of a template converges to a
+// root of the system in a few steps; a spurious eigenvalue would not.
+Eigen::VectorXcd refine_root(const std::vector<minimal::OffsetPolynomial>& system, Eigen::VectorXcd root) {
+  const Eigen::Index variables = root.size();
+  for (int iteration = 0; iteration < 40; ++iteration) {
+    Eigen::VectorXcd value = Eigen::VectorXcd::Zero(static_cast<Eigen::Index>(system.size()));
+    Eigen::MatrixXcd jacobian = Eigen::MatrixXcd::Zero(static_cast<Eigen::Index>(system.size()), variables);
+    for (std::size_t r = 0; r < system.size(); ++r) {
+      const auto row = static_cast<Eigen::Index>(r);
+      double size = 0;
+      for (const auto& [e, c] : system[r].terms()) size += std::abs(c);
+      for (const auto& [e, c] : system[r].terms()) {
+        std::complex<double> term = c / size;
+        for (Eigen::Index v = 0; v < variables; ++v) term *= std::pow(root(v), e[static_cast<std::size_t>(v)]);
+        value(row) += term;
+        for (Eigen::Index v = 0; v < variables; ++v) {
+          const int power = e[static_cast<std::size_t>(v)];
+          if (power == 0) continue;
+          std::complex<double> derivative = c / size * static_cast<double>(power);
+          for (Eigen::Index w = 0; w < variables; ++w) {
+            derivative *= std::pow(root(w), e[static_cast<std::size_t>(w)] - (w == v ? 1 : 0));
+          }
+          jacobian(row, v) += derivative;
+        }
+      }
+    }
+    root -= jacobian.colPivHouseholderQr().solve(value);
+  }
+  return root;
+}
+
+// `distinct`: how many of them must refine to different roots.
+void expect_roots(const char* name, const std::vector<minimal::OffsetPolynomial>& system, int variables,
+                  const minimal::ActionMatrixOptions& options, const Eigen::VectorXd& truth, int distinct) {
+  const minimal::ActionMatrixRoots roots = minimal::solve_by_action_matrix(system, variables, options);
+  ASSERT_EQ(static_cast<int>(roots.all.size()), options.solutions) << name << ": " << roots.reason;
+  std::vector<Eigen::VectorXcd> refined;
+  double nearest = std::numeric_limits<double>::infinity(), moved = 0;
+  for (std::size_t a = 0; a < roots.all.size(); ++a) {
+    refined.push_back(refine_root(system, roots.all[a]));
+    EXPECT_LT(relative_residual(system, refined.back()), 1e-10) << name << " root " << a;
+    moved = std::max(moved, (refined.back() - roots.all[a]).norm() / std::max(1.0, refined.back().norm()));
+    nearest = std::min(nearest, (roots.all[a] - truth.cast<std::complex<double>>()).norm());
+  }
+  int different = 0;
+  for (std::size_t a = 0; a < refined.size(); ++a) {
+    bool repeated = false;
+    for (std::size_t b = 0; b < a; ++b) repeated = repeated || (refined[a] - refined[b]).norm() < 1e-6 * std::max(1.0, refined[a].norm());
+    if (!repeated) ++different;
+  }
+  std::printf("%s: %zu eigenvalues, refined to %d different roots of the system (moved by up to %.1e), the truth within %.1e\n",
+              name, refined.size(), different, moved, nearest);
+  EXPECT_LT(nearest, 1e-4) << name;
+  EXPECT_GE(different, distinct) << name;
+}
+
+Truth line_and_plane(sim::Random& random, int k, int n) {
+  Truth t;
+  t.receivers = Eigen::MatrixXd::Zero(3, k);
+  t.senders = Eigen::MatrixXd::Zero(3, n);
+  t.offsets.resize(n);
+  for (int i = 0; i < k; ++i) t.receivers(0, i) = random.uniform(0, 1);
+  for (int j = 0; j < n; ++j) {
+    t.senders(0, j) = random.uniform(0, 1);
+    t.senders(1, j) = random.uniform(0, 1);
+    t.offsets(j) = random.uniform(-1, 1);
+  }
+  return t;
+}
+
+TEST(DistanceConstraints, SolutionCountsAgainstTheTable) {
+  sim::Random random(2024);
+  for (int trial = 0; trial < 3; ++trial) {
+    {  // (4,3): action matrix
+      const Truth t = line_and_plane(random, 4, 3);
+      const double scale = t.measurements().maxCoeff();
+      const Eigen::MatrixXd f = t.measurements() / scale;
+      std::vector<minimal::OffsetPolynomial> system = minimal::rank_constraints(f, 1);
+      for (auto& p : minimal::distance_constraints(f, 1, true)) system.push_back(std::move(p));
+      minimal::ActionMatrixOptions options;
+      options.degree = 6;
+      options.basis_degree = 2;
+      options.solutions = 6;
+      expect_roots("4r3s", system, 3, options, t.offsets / scale, 6);
+    }
+    {  // (5,2): the Macaulay null space is exactly 9-dimensional (no solution at infinity)
+      const Truth t = line_and_plane(random, 5, 2);
+      const double scale = t.measurements().maxCoeff();
+      const Eigen::MatrixXd f = t.measurements() / scale;
+      for (const int degree : {6, 8}) {
+        const auto result = minimal::solve_offsets_linearized(minimal::macaulay_expand(minimal::distance_constraints(f, 1, true), degree), 2);
+        EXPECT_EQ(result.null_dimension, 9) << "degree " << degree;
+        double best = std::numeric_limits<double>::infinity();
+        for (const Eigen::VectorXd& o : result.solutions) best = std::min(best, (o - t.offsets / scale).norm());
+        EXPECT_LT(best, 1e-4) << result.reason;
+      }
+    }
+    {  // (3,5): the (o_0, mu) chart
+      Truth t = plane_and_line(random, 3, 5);
+      const double scale = t.measurements().maxCoeff();
+      const Eigen::MatrixXd f = t.measurements() / scale;
+      const Eigen::VectorXd offsets = t.offsets / scale;
+      // mu = F^_q1 / F^_p1 at the truth; the chart where |mu| <= 1.
+      const auto entry = [&](int i) {
+        return f(i, 1) * f(i, 1) - f(0, 1) * f(0, 1) - f(i, 0) * f(i, 0) + f(0, 0) * f(0, 0) -
+               2 * offsets(1) * (f(i, 1) - f(0, 1)) + 2 * offsets(0) * (f(i, 0) - f(0, 0));
+      };
+      const bool first = std::abs(entry(2)) <= std::abs(entry(1));
+      const minimal::ProportionalRowsChart chart = minimal::proportional_rows_chart(f, first ? 1 : 2, first ? 2 : 1);
+      ASSERT_TRUE(chart.ok);
+      const double mu = first ? entry(2) / entry(1) : entry(1) / entry(2);
+      minimal::ActionMatrixOptions options;
+      options.degree = 14;
+      options.basis_degree = 4;
+      options.solutions = 13;
+      expect_roots("3r5s", chart.constraints, 2, options, Eigen::Vector2d(offsets(0), mu), 13);
+    }
+  }
+  {  // (9,3): one instance (half a second)
+    const Truth t = plane_and_space(random, 9, 3);
+    const double scale = t.measurements().maxCoeff();
+    minimal::ActionMatrixOptions options;
+    options.degree = 14;
+    options.basis_degree = 6;
+    options.solutions = 75;
+    // The template is large and some of its 75 eigenvalues are poor: on random instances 53 to
+    // 74 of them refine to different roots (63 here), while a Groebner basis over a prime field
+    // has exactly 75 distinct ones (a squarefree characteristic polynomial). The physical root
+    // is among the good ones (the solver's test).
+    expect_roots("9r3s", minimal::distance_constraints(t.measurements() / scale, 2, true), 3, options, t.offsets / scale, 55);
   }
 }
 

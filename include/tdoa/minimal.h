@@ -59,16 +59,16 @@ int tdoa_space_receivers_plane_senders_5r6s(const Eigen::MatrixXd& f, std::vecto
                                             std::string* reason = nullptr);
 
 // Receivers on a line, senders in a plane, 4 and 3: the rank constraints with the distance
-// equation det W = 0 (section 4.2), solved by the null space of their degree-5 Macaulay matrix
-// (9 complex solutions on random data; the paper counts 6). Each sender's side of the receivers'
-// line is not observable: the receivers are on the x-axis and every sender at y >= 0.
+// equation det W = 0 (section 4.2), solved by the action matrix of a degree-6 elimination
+// template: 6 complex solutions, as the paper counts. Each sender's side of the receivers' line
+// is not observable: the receivers are on the x-axis and every sender at y >= 0.
 int tdoa_line_receivers_plane_senders_4r3s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                            std::string* reason = nullptr);
 
 // Receivers on a line, senders in a plane, 5 and 2: no rank constraints (the compacted matrix
 // is 4 x 1); the 4 distance equations (minors of W, degree 4 in the 2 offsets) solved by the null
-// space of their degree-6 Macaulay matrix: 9 complex solutions on random data (the paper
-// counts 10 for its reference's formulation). Frame and mirror as for the (4, 3) case.
+// space of their degree-6 Macaulay matrix: 9 complex solutions (the paper counts 10 for its
+// reference's formulation). Frame and mirror as for the (4, 3) case.
 int tdoa_line_receivers_plane_senders_5r2s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                            std::string* reason = nullptr);
 

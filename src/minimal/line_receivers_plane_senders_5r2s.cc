@@ -1,9 +1,10 @@
 // Case (5, 2) of Ask, Kuang & Astrom: 5 receivers on a line, 2 senders in a plane. The compacted
 // matrix is 4 x 1, so there are no rank constraints: the 4 distance equations (the 3 x 3 minors
-// of W, degree 4 in the 2 offsets) alone determine the offsets. Expanded to degree 6 (Macaulay),
-// their null space has dimension 9 on random data, all affine (the monomials of degree <= 4
-// already have rank 9): 9 complex solutions, the real ones that reproduce the data returned.
-// The paper's table counts 10 for the formulation of its reference [13].
+// of W, degree 4 in the 2 offsets) alone determine the offsets. They have 9 solutions (a
+// Groebner basis over a prime field, docs/minimal/count_solutions.py; the paper's table counts
+// 10 for the formulation of its reference [13]), none at infinity, so the null space of their
+// degree-6 Macaulay matrix is exactly theirs (9-dimensional) and the eigenvalue method reads
+// them off; it was as accurate here as an action matrix (98 of 100 instances to 1e-6 either way).
 #include "minimal/distance_constraints.h"
 #include "minimal/linearized_offset_solver.h"
 

@@ -22,7 +22,7 @@ const std::vector<MinimalCase>& minimal_cases() {
       {"tdoa_line_receivers_plane_senders_5r2s", 1, 2, 5, 2, 10, tdoa_line_receivers_plane_senders_5r2s,
        "the distance equations (minors of W), degree-6 Macaulay null space (9 complex solutions)"},
       {"tdoa_line_receivers_plane_senders_4r3s", 1, 2, 4, 3, 6, tdoa_line_receivers_plane_senders_4r3s,
-       "rank constraints and the distance equation, degree-5 Macaulay null space (9 complex solutions)"},
+       "rank constraints and the distance equation by an action matrix, degree-6 template (6 complex solutions)"},
       {"tdoa_space_receivers_plane_senders_5r6s", 3, 2, 5, 6, 5, tdoa_space_receivers_plane_senders_5r6s,
        "rank constraints, linear in their monomials up to one parameter (the paper counts 5 solutions)"},
       {"tdoa_plane_receivers_plane_senders_5r6s", 2, 2, 5, 6, 5, tdoa_space_receivers_plane_senders_5r6s,

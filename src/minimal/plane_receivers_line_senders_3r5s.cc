@@ -16,24 +16,14 @@
 #include "minimal/action_matrix.h"
 #include "minimal/distance_constraints.h"
 #include "minimal/linearized_offset_solver.h"
+#include "minimal/plane_receivers_line_senders_3r5s.h"
 
 #include <cmath>
 
-namespace tdoa {
-namespace {
+namespace tdoa::minimal {
 
-using minimal::OffsetPolynomial;
-
-struct Chart {
-  std::vector<OffsetPolynomial> constraints;  // in (o_0, mu)
-  Eigen::VectorXd a_p, c_p, a_q, c_q;         // F^ entries of senders 1..4 in rows p and q
-  double b_p = 0, b_q = 0;
-  bool ok = false;
-};
-
-// g: 3 x 5 unit-scaled measurements; p, q: the reference and the other receiver row (1 or 2).
-Chart make_chart(const Eigen::MatrixXd& g, int p, int q) {
-  Chart chart;
+ProportionalRowsChart proportional_rows_chart(const Eigen::MatrixXd& g, int p, int q) {
+  ProportionalRowsChart chart;
   chart.a_p.resize(4);
   chart.c_p.resize(4);
   chart.a_q.resize(4);
@@ -64,13 +54,12 @@ Chart make_chart(const Eigen::MatrixXd& g, int p, int q) {
     const OffsetPolynomial scaled_difference = t * t - t0 * t0 * denominator * denominator;
     w.push_back({big_a * big_a, constant(-2) * big_a * denominator, constant(0) - scaled_difference});
   }
-  chart.constraints = minimal::maximal_minors(w);
+  chart.constraints = maximal_minors(w);
   chart.ok = true;
   return chart;
 }
 
-// The offsets o_0..o_4 from a root (o_0, mu) of a chart.
-Eigen::VectorXd offsets_of(const Chart& chart, const Eigen::Vector2d& root) {
+Eigen::VectorXd offsets_of(const ProportionalRowsChart& chart, const Eigen::Vector2d& root) {
   const double o0 = root(0), mu = root(1);
   Eigen::VectorXd o(5);
   o(0) = o0;
@@ -82,6 +71,11 @@ Eigen::VectorXd offsets_of(const Chart& chart, const Eigen::Vector2d& root) {
   }
   return o;
 }
+
+}  // namespace tdoa::minimal
+
+namespace tdoa {
+namespace {
 
 constexpr int kSolutions = 13;
 
@@ -96,7 +90,7 @@ int tdoa_plane_receivers_line_senders_3r5s(const Eigen::MatrixXd& f, std::vector
     options.basis_degree = 4;
     options.solutions = kSolutions;
     for (const auto& [p, q] : {std::pair{1, 2}, std::pair{2, 1}}) {
-      const Chart chart = make_chart(g, p, q);
+      const minimal::ProportionalRowsChart chart = minimal::proportional_rows_chart(g, p, q);
       if (!chart.ok) {
         out.reason = "a receiver is as far from a sender as receiver 1 (degenerate)";
         continue;
@@ -105,7 +99,7 @@ int tdoa_plane_receivers_line_senders_3r5s(const Eigen::MatrixXd& f, std::vector
       if (roots.real.empty()) out.reason = roots.reason;
       for (const Eigen::VectorXd& root : roots.real) {
         if (std::abs(root(1)) > 1) continue;  // taken from the other chart
-        const Eigen::VectorXd o = offsets_of(chart, root);
+        const Eigen::VectorXd o = minimal::offsets_of(chart, root);
         if (o.allFinite()) out.offsets.push_back(o);
       }
     }
