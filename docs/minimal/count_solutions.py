@@ -9,7 +9,7 @@ F^_ij = g_ij - g_0j - g_i0 + g_00, the rank constraints (minors of F^), and the 
 equations (maximal minors of W, distance_constraints.h); for (3,5) the closed-form chart in
 (o_0, mu) of plane_receivers_line_senders_3r5s.cc.
 
-    /usr/bin/python3 docs/minimal/count_solutions.py [case ...]   (cases: 9r3s 3r5s 5r2s 4r3s)
+    /usr/bin/python3 docs/minimal/count_solutions.py [case ...]   (cases: 9r3s 3r5s 5r2s 4r3s 4r9s)
 """
 import itertools
 import random
@@ -125,6 +125,31 @@ def system_3r5s():
     return gens, maximal_minors(rows)
 
 
+def system_4r9s():
+    """The open case, in the chart of system_3r5s one dimension up: F^ (3 x 8) has rank 2, so
+    row 3 = l1 row 1 + l2 row 2, which gives every o_j (j >= 1) as a rational function of
+    (o_0, l1, l2); the 28 maximal minors of W (8 x 6), each row multiplied by the square of its
+    denominator, are then polynomials of degree 22 in these 3 unknowns."""
+    o0, l1, l2 = sp.symbols("o0 l1 l2")
+    gens = (o0, l1, l2)
+    f = random_data(4, 9)
+    a = lambda i, j: f[i][j] ** 2 - f[0][j] ** 2 - f[i][0] ** 2 + f[0][0] ** 2
+    b = lambda i: 2 * (f[i][0] - f[0][0])
+    c = lambda i, j: -2 * (f[i][j] - f[0][j])
+    rows = []
+    for j in range(1, 9):
+        numerator = l1 * (a(1, j) + b(1) * o0) + l2 * (a(2, j) + b(2) * o0) - a(3, j) - b(3) * o0
+        denominator = c(3, j) - l1 * c(1, j) - l2 * c(2, j)  # o_j = numerator / denominator
+        s1 = (a(1, j) + b(1) * o0) * denominator + c(1, j) * numerator  # F^_1j times the denominator
+        s2 = (a(2, j) + b(2) * o0) * denominator + c(2, j) * numerator
+        t = f[0][j] * denominator - numerator
+        t0 = f[0][0] - o0
+        rows.append([poly(s1 * s1, gens), poly(2 * s1 * s2, gens), poly(s2 * s2, gens),
+                     poly(-2 * s1 * denominator, gens), poly(-2 * s2 * denominator, gens),
+                     poly(-(t ** 2 - t0 ** 2 * denominator ** 2), gens)])
+    return gens, maximal_minors(rows)
+
+
 def count(gens, polys):
     basis = sp.groebner([p.as_expr() for p in polys], *gens, modulus=P, order="grevlex")
     if not basis.is_zero_dimensional:
@@ -136,11 +161,12 @@ def count(gens, polys):
     return len(standard), basis
 
 
-CASES = {"9r3s": (system_9r3s, 75), "3r5s": (system_3r5s, 16), "5r2s": (system_5r2s, 10), "4r3s": (system_4r3s, 6)}
+CASES = {"9r3s": (system_9r3s, 75), "3r5s": (system_3r5s, 16), "5r2s": (system_5r2s, 10), "4r3s": (system_4r3s, 6),
+         "4r9s": (system_4r9s, "unsolved")}
 
 if __name__ == "__main__":
     random.seed(1)
-    for name in sys.argv[1:] or CASES:
+    for name in sys.argv[1:] or [c for c in CASES if c != "4r9s"]:
         build, paper = CASES[name]
         start = time.time()
         gens, polys = build()

@@ -80,10 +80,10 @@ int tdoa_plane_receivers_line_senders_3r5s(const Eigen::MatrixXd& f, std::vector
                                            std::string* reason = nullptr);
 
 // Receivers in a plane, senders in space, 9 and 3: no rank constraints; the 28 distance
-// equations (minors of W, degree 9 in the 3 offsets) by the action matrix of a degree-14
+// equations (minors of W, degree 9 in the 3 offsets) by the action matrices of a degree-14
 // elimination template: 75 complex solutions, as in the paper, of which typically 20 to 30 are
-// real and about one reproduces the data. About half a second per call. Frame and mirror as
-// for the (7, 4) case.
+// real and about one reproduces the data. About a second per call. Frame and mirror as for
+// the (7, 4) case.
 int tdoa_plane_receivers_space_senders_9r3s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                             std::string* reason = nullptr);
 

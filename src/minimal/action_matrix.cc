@@ -52,6 +52,10 @@ ActionMatrixRoots solve_by_action_matrix(const std::vector<OffsetPolynomial>& co
   ActionMatrixRoots out;
   const int m = options.solutions;
   const auto x = static_cast<std::size_t>(options.action_variable);
+  if (options.action_variable < 0 || options.action_variable >= variables) {
+    out.reason = "the action variable is not one of the unknowns";
+    return out;
+  }
   const std::vector<OffsetPolynomial> rows = macaulay_expand(constraints, options.degree);
   if (rows.empty() || m <= 0 || options.basis_degree >= options.degree) {
     out.reason = "no template (no constraints, or a basis degree not below the expansion degree)";

@@ -73,8 +73,15 @@ int solve_from_offsets(const Eigen::MatrixXd& f, int low, bool receivers_lower, 
   const OffsetCandidates offsets = offset_solver(g);
   if (offsets.offsets.empty()) return fail(reason, "offsets not determined: " + offsets.reason);
 
-  std::string last_failure;
+  // Candidates from several charts or templates can repeat: each distinct one is tried once.
+  std::vector<Eigen::VectorXd> candidates;
   for (const Eigen::VectorXd& o : offsets.offsets) {
+    bool seen = false;
+    for (const Eigen::VectorXd& c : candidates) seen = seen || (c - o).cwiseAbs().maxCoeff() <= 1e-9;
+    if (!seen) candidates.push_back(o);
+  }
+  std::string last_failure;
+  for (const Eigen::VectorXd& o : candidates) {
     const Eigen::MatrixXd d = g.rowwise() - o.transpose();
     if (d.minCoeff() < -1e-2) {
       last_failure = "the offsets imply a negative distance: no real solution";

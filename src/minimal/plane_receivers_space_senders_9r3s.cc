@@ -6,8 +6,11 @@
 // monomials, all of degree <= 6. The system also vanishes on three lines at infinity (where
 // two offsets dominate the third, the points r~_i degenerate), which is why the null space of
 // its Macaulay matrix grows with the degree; the action matrix of an elimination template does
-// not see them. Template: every minor times the monomials up to degree 14 (3360 x 680 here),
-// basis chosen among the monomials of degree <= 6, multiplication by o_1.
+// not see them. Template: every minor times the monomials up to degree 14 (3360 x 680),
+// basis chosen among the monomials of degree <= 6. The template is large and not every one of
+// its 75 eigenvalues is accurate (on random instances 53 to 74 refine to different roots), so
+// it is solved twice, with the action of o_1 and of o_3, and the real roots of both are tried:
+// on 100 random instances one template lost the physical root twice, the pair never.
 #include "minimal/action_matrix.h"
 #include "minimal/distance_constraints.h"
 #include "minimal/linearized_offset_solver.h"
@@ -22,9 +25,15 @@ int tdoa_plane_receivers_space_senders_9r3s(const Eigen::MatrixXd& f, std::vecto
     options.basis_degree = 6;
     options.solutions = 75;
     options.action_variable = 0;
-    const minimal::ActionMatrixRoots roots =
-        minimal::solve_by_action_matrix(minimal::distance_constraints(g, 2, true), 3, options);
-    return minimal::OffsetCandidates{roots.real, roots.reason};
+    const auto constraints = minimal::distance_constraints(g, 2, true);
+    minimal::OffsetCandidates out;
+    for (const int variable : {0, 2}) {
+      options.action_variable = variable;
+      const minimal::ActionMatrixRoots roots = minimal::solve_by_action_matrix(constraints, 3, options);
+      out.offsets.insert(out.offsets.end(), roots.real.begin(), roots.real.end());
+      if (roots.real.empty()) out.reason = roots.reason;
+    }
+    return out;
   };
   return minimal::solve_from_offsets(f, 2, true, 9, 3, offsets, solutions, reason);
 }

@@ -152,7 +152,21 @@ expect 0 "wrote" -- "$tdoa" simulate --setup low-dimension --receiver-dim 1 --se
 expect 0 "^status SOLVED" -- "$tdoa" minimal "$work/m43.csv" -o "$work/m43.json"
 expect 0 "^PASS" -- "$tdoa" verify "$work/m43.csv" "$work/m43.json"
 expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/m43.json" "$work/m43.truth.json" --max-error 1e-6
-expect 4 "NOT_IMPLEMENTED" -- "$tdoa" minimal "$work/m65.csv" --case tdoa_plane_receivers_space_senders_9r3s
+# The cases solved with the distance equations: several real solutions, the truth among them.
+expect 0 "wrote" -- "$tdoa" simulate --setup low-dimension --receiver-dim 2 --sender-dim 3 -n 9 -m 3 --seed 3 -o "$work/m93"
+expect 0 "tdoa_plane_receivers_space_senders_9r3s" -- "$tdoa" minimal "$work/m93.csv" -o "$work/m93.json"
+expect 0 "^PASS" -- "$tdoa" verify "$work/m93.csv" "$work/m93.json"
+expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/m93.json" "$work/m93.truth.json" --max-error 1e-6
+expect 0 "wrote" -- "$tdoa" simulate --setup low-dimension --receiver-dim 2 --sender-dim 1 -n 3 -m 5 --seed 3 -o "$work/m35"
+expect 0 "tdoa_plane_receivers_line_senders_3r5s" -- "$tdoa" minimal "$work/m35.csv" -o "$work/m35.json"
+expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/m35.json" "$work/m35.truth.json" --max-error 1e-6
+expect 0 "wrote" -- "$tdoa" simulate --setup low-dimension --receiver-dim 1 --sender-dim 2 -n 5 -m 2 --seed 3 -o "$work/m52"
+expect 0 "tdoa_line_receivers_plane_senders_5r2s" -- "$tdoa" minimal "$work/m52.csv" -o "$work/m52.json"
+expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/m52.json" "$work/m52.truth.json" --max-error 1e-6
+# (4,9) is open: said so, with its own exit status.
+expect 0 "wrote" -- "$tdoa" simulate --setup low-dimension --receiver-dim 3 --sender-dim 2 -n 4 -m 9 --seed 3 -o "$work/m49"
+expect 4 "NOT_IMPLEMENTED" -- "$tdoa" minimal "$work/m49.csv"
+expect 2 "needs 9 receivers and 3 senders, the instance has 6 and 5" -- "$tdoa" minimal "$work/m65.csv" --case tdoa_plane_receivers_space_senders_9r3s
 expect 2 "needs 6 receivers and 5 senders, the instance has 7 and 4" -- "$tdoa" minimal "$data/plane-receivers.csv" --case tdoa_plane_receivers_space_senders_6r5s
 expect 0 "wrote" -- "$tdoa" simulate --setup low-dimension --receiver-dim 2 --sender-dim 3 -n 8 -m 4 --seed 2 -o "$work/m84"
 expect 2 "no minimal case has receivers spanning 2-D, senders 3-D, 8 receivers and 4 senders" -- "$tdoa" minimal "$work/m84.csv"
