@@ -64,12 +64,14 @@ int solve_from_offsets(const Eigen::MatrixXd& f, int low, bool receivers_lower, 
   const Eigen::MatrixXd g = f / scale;
 
   // An exactly determined case has as many equations as unknowns: each real solution
-  // reproduces even noisy data to rounding, and a candidate that does not is no solution. The
-  // cases with one equation more fit noisy data only approximately.
+  // reproduces even noisy data to rounding. Noise can turn the physical solution complex (for
+  // instance heights of nearly coplanar sensors); its polished real part then fits about as well
+  // as the noise, which is still useful (a RANSAC sample), so 0.1 % is allowed, and the cases
+  // with one equation more, which fit noisy data only approximately anyway, 1 %.
   const int higher = receivers_lower ? senders : receivers, lower = receivers_lower ? receivers : senders;
   const int gauge = low == 1 ? 1 : 3;  // motions of the lower set's span that keep the frame
   const int unknowns = low * lower + (low + 1) * higher - gauge + senders;
-  const double tolerance = unknowns == receivers * senders ? 1e-6 : 1e-2;
+  const double tolerance = unknowns == receivers * senders ? 1e-3 : 1e-2;
   const OffsetCandidates offsets = offset_solver(g);
   if (offsets.offsets.empty()) return fail(reason, "offsets not determined: " + offsets.reason);
 

@@ -13,11 +13,11 @@ namespace tdoa::minimal {
 // One set spans `low` dimensions, the other `low + 1`: the receivers are the lower one when
 // `receivers_lower`. f is k x n. Returns the number of solutions.
 // `null_dimension` is the case's (see rank_constraints.h). Every candidate is polished on the
-// equations and must then reproduce the data: to 1e-6 of the largest measurement in an exactly
-// determined case (as many equations as unknowns: every real solution fits noisy data too), to
-// 1 % in the cases with one equation more; otherwise it is dropped as degenerate. Candidates
-// more than 10 times worse than the best one (and above 1e-8 of the largest measurement) are
-// dropped too: exact data reproduce to rounding, noisy data by about the noise.
+// equations and must then reproduce the data: to 0.1 % of the largest measurement in an exactly
+// determined case (as many equations as unknowns: every real solution fits even noisy data to
+// rounding), to 1 % in the cases with one equation more; otherwise it is dropped as degenerate.
+// Candidates more than 10 times worse than the best one (and above 1e-8 of the largest
+// measurement) are dropped too: exact data reproduce to rounding, noisy data by about the noise.
 // The constraints on the offsets of (unit-scaled) measurements; by default the rank constraints.
 using OffsetConstraints = std::function<std::vector<OffsetPolynomial>(const Eigen::MatrixXd& scaled)>;
 
