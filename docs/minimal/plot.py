@@ -38,16 +38,18 @@ def main(folder):
     noise = defaultdict(list)
     for r in rows(f"{folder}/noise.csv"):
         noise[r["case"]].append(r)
-    fig, ax = plt.subplots(figsize=(7, 4))
-    for name, rs in sorted(noise.items()):
-        pts = [(float(r["sigma"]), float(r["median_error"])) for r in rs if r["median_error"] not in ("nan", "")]
-        pts = [(s, e) for s, e in pts if math.isfinite(e)]
-        if pts:
-            ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", label=name.replace("tdoa_", ""))
-    ax.set_xlabel("Gaussian noise sigma on f (sensors in the unit cube)")
-    ax.set_ylabel("median RMS position error (solved instances)")
-    ax.set_title("Fig. 2: error against noise, 200 instances per point")
-    ax.legend(fontsize=7)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+    for ax, column, title in ((axes[0], "mean_error", "mean (as the paper's Fig. 2)"),
+                              (axes[1], "median_error", "median")):
+        for name, rs in sorted(noise.items()):
+            pts = [(float(r["sigma"]), float(r[column])) for r in rs if r[column] not in ("nan", "")]
+            pts = [(s, e) for s, e in pts if math.isfinite(e) and e > 0]
+            if pts:
+                ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", label=name.replace("tdoa_", ""))
+        ax.set_xlabel("Gaussian noise sigma on f (sensors in the unit cube)")
+        ax.set_title(f"{title} error, 200 instances per point")
+    axes[0].set_ylabel("RMS position error (solved instances)")
+    axes[1].legend(fontsize=6)
     fig.tight_layout()
     fig.savefig(f"{folder}/noise.png", dpi=120)
 
