@@ -1,6 +1,6 @@
 // Minimal solvers for receivers and senders of different dimension (Ask, Kuang & Astrom),
 // on the paper's section 6.1 data: sensors in [0, 1]^3 meeting each case's dimensions.
-#include "minimal/action_matrix.h"
+#include "minimal/case_templates.h"
 #include "minimal/distance_constraints.h"
 #include "minimal/plane_receivers_line_senders_3r5s.h"
 #include "minimal/rank_constraints.h"
@@ -217,7 +217,7 @@ TEST(PlaneReceiversSpaceSenders, NineByThreeReturnsTheTruthAmongItsSolutions) {
   sim::Random random(93);
   double worst = 0;
   int total = 0, accurate = 0;
-  const int trials = 12;  // half a second each
+  const int trials = 12;  // about a second each
   for (int trial = 0; trial < trials; ++trial) {
     Truth truth;
     do {
@@ -542,13 +542,7 @@ TEST(DistanceConstraints, SolutionCountsAgainstTheTable) {
       const Truth t = line_and_plane(random, 4, 3);
       const double scale = t.measurements().maxCoeff();
       const Eigen::MatrixXd f = t.measurements() / scale;
-      std::vector<minimal::OffsetPolynomial> system = minimal::rank_constraints(f, 1);
-      for (auto& p : minimal::distance_constraints(f, 1, true)) system.push_back(std::move(p));
-      minimal::ActionMatrixOptions options;
-      options.degree = 6;
-      options.basis_degree = 2;
-      options.solutions = 6;
-      expect_roots("4r3s", system, 3, options, t.offsets / scale, 6);
+      expect_roots("4r3s", minimal::system_4r3s(f), 3, minimal::template_4r3s(), t.offsets / scale, 6);
     }
     {  // (5,2): the Macaulay null space is exactly 9-dimensional (no solution at infinity)
       const Truth t = line_and_plane(random, 5, 2);
@@ -576,25 +570,17 @@ TEST(DistanceConstraints, SolutionCountsAgainstTheTable) {
       const minimal::ProportionalRowsChart chart = minimal::proportional_rows_chart(f, first ? 1 : 2, first ? 2 : 1);
       ASSERT_TRUE(chart.ok);
       const double mu = first ? entry(2) / entry(1) : entry(1) / entry(2);
-      minimal::ActionMatrixOptions options;
-      options.degree = 14;
-      options.basis_degree = 4;
-      options.solutions = 13;
-      expect_roots("3r5s", chart.constraints, 2, options, Eigen::Vector2d(offsets(0), mu), 13);
+      expect_roots("3r5s", chart.constraints, 2, minimal::template_3r5s(), Eigen::Vector2d(offsets(0), mu), 13);
     }
   }
   {  // (9,3): one instance (half a second)
     const Truth t = plane_and_space(random, 9, 3);
     const double scale = t.measurements().maxCoeff();
-    minimal::ActionMatrixOptions options;
-    options.degree = 14;
-    options.basis_degree = 6;
-    options.solutions = 75;
     // The template is large and some of its 75 eigenvalues are poor: on random instances 53 to
     // 74 of them refine to different roots (63 here), while a Groebner basis over a prime field
     // has exactly 75 distinct ones (a squarefree characteristic polynomial). The physical root
     // is among the good ones (the solver's test).
-    expect_roots("9r3s", minimal::distance_constraints(t.measurements() / scale, 2, true), 3, options, t.offsets / scale, 55);
+    expect_roots("9r3s", minimal::distance_constraints(t.measurements() / scale, 2, true), 3, minimal::template_9r3s(), t.offsets / scale, 55);
   }
 }
 

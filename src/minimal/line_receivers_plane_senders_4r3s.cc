@@ -3,24 +3,16 @@
 // cuts it in 6 points, as the paper counts (a Groebner basis over a prime field,
 // docs/minimal/count_solutions.py). Solved by the action matrix of an elimination template;
 // the null space of the Macaulay matrix would also hold 3 solutions at infinity.
-#include "minimal/action_matrix.h"
-#include "minimal/distance_constraints.h"
+#include "minimal/case_templates.h"
 #include "minimal/linearized_offset_solver.h"
-#include "minimal/rank_constraints.h"
 
 namespace tdoa {
 
 int tdoa_line_receivers_plane_senders_4r3s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                            std::string* reason) {
   const minimal::OffsetSolver offsets = [](const Eigen::MatrixXd& g) {
-    std::vector<minimal::OffsetPolynomial> constraints = minimal::rank_constraints(g, 1);
-    for (auto& p : minimal::distance_constraints(g, 1, true)) constraints.push_back(std::move(p));
-    minimal::ActionMatrixOptions options;
-    options.degree = 6;
-    options.basis_degree = 2;
-    options.solutions = 6;
-    options.action_variable = 0;
-    const minimal::ActionMatrixRoots roots = minimal::solve_by_action_matrix(constraints, 3, options);
+    const minimal::ActionMatrixRoots roots =
+        minimal::solve_by_action_matrix(minimal::system_4r3s(g), 3, minimal::template_4r3s());
     return minimal::OffsetCandidates{roots.real, roots.reason};
   };
   return minimal::solve_from_offsets(f, 1, true, 4, 3, offsets, solutions, reason);

@@ -13,7 +13,7 @@
 // mu is the ratio of the receivers' offsets along the senders' line: a root with |mu| > 1 is
 // badly scaled in this chart, so the system is solved with either row as the reference and each
 // root taken from the chart where |mu| <= 1.
-#include "minimal/action_matrix.h"
+#include "minimal/case_templates.h"
 #include "minimal/distance_constraints.h"
 #include "minimal/linearized_offset_solver.h"
 #include "minimal/plane_receivers_line_senders_3r5s.h"
@@ -75,20 +75,12 @@ Eigen::VectorXd offsets_of(const ProportionalRowsChart& chart, const Eigen::Vect
 }  // namespace tdoa::minimal
 
 namespace tdoa {
-namespace {
-
-constexpr int kSolutions = 13;
-
-}  // namespace
 
 int tdoa_plane_receivers_line_senders_3r5s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                            std::string* reason) {
   const minimal::OffsetSolver offsets = [](const Eigen::MatrixXd& g) {
     minimal::OffsetCandidates out;
-    minimal::ActionMatrixOptions options;
-    options.degree = 14;
-    options.basis_degree = 4;
-    options.solutions = kSolutions;
+    const minimal::ActionMatrixOptions options = minimal::template_3r5s();
     for (const auto& [p, q] : {std::pair{1, 2}, std::pair{2, 1}}) {
       const minimal::ProportionalRowsChart chart = minimal::proportional_rows_chart(g, p, q);
       if (!chart.ok) {

@@ -11,8 +11,7 @@
 // its 75 eigenvalues is accurate (on random instances 53 to 74 refine to different roots), so
 // it is solved twice, with the action of o_1 and of o_3, and the real roots of both are tried:
 // on 100 random instances one template lost the physical root twice, the pair never.
-#include "minimal/action_matrix.h"
-#include "minimal/distance_constraints.h"
+#include "minimal/case_templates.h"
 #include "minimal/linearized_offset_solver.h"
 
 namespace tdoa {
@@ -20,11 +19,7 @@ namespace tdoa {
 int tdoa_plane_receivers_space_senders_9r3s(const Eigen::MatrixXd& f, std::vector<MinimalSolution>* solutions,
                                             std::string* reason) {
   const minimal::OffsetSolver offsets = [](const Eigen::MatrixXd& g) {
-    minimal::ActionMatrixOptions options;
-    options.degree = 14;
-    options.basis_degree = 6;
-    options.solutions = 75;
-    options.action_variable = 0;
+    minimal::ActionMatrixOptions options = minimal::template_9r3s();
     const auto constraints = minimal::distance_constraints(g, 2, true);
     minimal::OffsetCandidates out;
     for (const int variable : {0, 2}) {
