@@ -14,10 +14,16 @@ add_library(tdoa
   check/compare.cc
   simulate/simulate.cc
   refine/refine.cc
+  search/engine.cc
+  search/search_side.cc
   search/band_test.cc
   search/band_certificate.cc
+  search/band_receiver_side.cc
+  search/ring_test.cc
+  search/ring_certificate.cc
+  search/ring_side.cc
   search/clusters.cc
-  search/receiver_search.cc
+  search/search.cc
   search/search_report.cc
   search/best_fit.cc
   far_field/factorization.cc
@@ -48,7 +54,7 @@ add_library(tdoa
   minimal/minimal_cases.cc
 )
 # Interval arithmetic switches the rounding mode: the compiler must not fold across it.
-set_source_files_properties(search/band_certificate.cc PROPERTIES COMPILE_OPTIONS "-frounding-math")
+set_source_files_properties(search/band_certificate.cc search/ring_certificate.cc PROPERTIES COMPILE_OPTIONS "-frounding-math")
 add_library(tdoa::tdoa ALIAS tdoa)
 
 target_include_directories(tdoa

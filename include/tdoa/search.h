@@ -1,7 +1,9 @@
-// The certified receiver search in the plane (Schindelhauer & Wendeberg, made rigorous): a
-// branch-and-bound over the receiver coordinates in the gauge frame that discards a box only when
-// interval arithmetic proves that no source explains some signal within eps anywhere in it. What
-// survives encloses every configuration within the extent that explains the data.
+// The certified search in the plane (Schindelhauer & Wendeberg, made rigorous): a branch-and-bound
+// that discards a box only when interval arithmetic proves that nothing in it explains the data
+// within eps. What survives encloses every configuration within the extent that explains them.
+// Two sides share one engine: the receiver side searches receiver coordinates and tests each
+// signal; the sender side searches sender coordinates (and, for TDOA, emission times) and tests
+// each receiver (docs/SEARCH.md, docs/SENDERS.md).
 #pragma once
 
 #include <tdoa/instance.h>
@@ -25,6 +27,13 @@ enum class SearchStrategy {
   kPaper,
 };
 
+enum class SearchSide {
+  kAuto,       // the side with fewer search dimensions (see choose_side)
+  kReceivers,  // search receiver coordinates (2n - 3); TDOA: bands per signal, TOA: rings
+  kSenders,    // search sender coordinates (2m - 3) and, for TDOA, emission times (m more)
+};
+const char* to_string(SearchSide side);
+
 enum class SearchStatus {
   kUnique,      // finished; what survived is one cluster and the data determine the receivers
   kAmbiguous,   // finished; several clusters, or the data leave degrees of freedom
@@ -47,6 +56,7 @@ struct SearchOptions {
   std::optional<double> width;   // target box radius; default c * eps, not below 1e-4 x extent
   int threads = 0;               // 0: all cores
   SearchStrategy strategy = SearchStrategy::kDefault;
+  SearchSide side = SearchSide::kAuto;   // certified_search() only; search_receivers/senders fix it
   double max_seconds = std::numeric_limits<double>::infinity();
   std::int64_t max_nodes = 0;            // 0: no limit
   std::int64_t max_memory = 4LL << 30;   // bytes for boxes kept (solutions and open cells)
@@ -61,7 +71,7 @@ struct SearchOptions {
 
 // One connected group of solution boxes: one distinct solution (or a continuum of them).
 struct SearchCluster {
-  Box hull;                    // smallest box holding all of the cluster's boxes
+  Box hull;                    // smallest box holding all of the cluster's boxes (variables)
   std::int64_t boxes = 0;
   Solution representative;     // refined from a box centre, then checked by verify
 };
@@ -69,6 +79,9 @@ struct SearchCluster {
 struct SearchResult {
   SearchStatus status = SearchStatus::kIncomplete;
   std::string message;
+  SearchSide side = SearchSide::kReceivers;  // the side that was searched
+  std::string side_reason;                   // why, when it was chosen automatically
+  std::vector<std::string> variables;        // names of the box coordinates, in order
   double eps = 0, extent = 0, width = 0;     // what the search used
   bool extent_defaulted = false;
   int degrees_of_freedom = 0;                // unknowns - heard entries (> 0: under-determined)
@@ -89,7 +102,20 @@ struct SearchResult {
 // (see to_gauge_frame): the coordinates result boxes are written in.
 Eigen::VectorXd search_coordinates(const Eigen::MatrixXd& receivers);
 
-// Throws std::invalid_argument if options.validate(instance) is not empty.
+// Which side auto picks: the one with fewer search dimensions (receivers 2n - 3; senders 2m - 3,
+// plus m emission times for TDOA); on a tie the side whose per-point tests see more entries per
+// unknown (missing entries weaken them). `reason` says so in one line.
+struct SideChoice {
+  SearchSide side = SearchSide::kReceivers;
+  std::string reason;
+};
+SideChoice choose_side(const Instance& instance);
+
+// All throw std::invalid_argument if options.validate(instance) is not empty. certified_search() searches
+// options.side (auto: choose_side); the others fix the side. Configurations are reported in the
+// receivers' gauge frame whatever the side; boxes are in the searched side's variables.
+SearchResult certified_search(const Instance& instance, const SearchOptions& options);
 SearchResult search_receivers(const Instance& instance, const SearchOptions& options);
+SearchResult search_senders(const Instance& instance, const SearchOptions& options);
 
 }  // namespace tdoa

@@ -1,0 +1,229 @@
+// The receiver side for TDOA data: receiver coordinates in the gauge frame, each cell tested
+// signal by signal with the certified band test (band_test.h).
+#include "search/band_test.h"
+#include "search/search_side.h"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace tdoa::search {
+namespace {
+
+class BandReceiverSide;
+
+class BandCellTest : public CellTest {
+ public:
+  explicit BandCellTest(const BandReceiverSide& side);
+  bool may_hold_solution(Cell& cell, std::int64_t* uncertified) override;
+
+ private:
+  const BandReceiverSide& side_;
+  BandTester tester_;
+  std::vector<ReceiverBox> boxes_;
+};
+
+class BandReceiverSide : public Side {
+ public:
+  BandReceiverSide(const Instance& instance, double eps, double extent) : n_(instance.num_receivers()) {
+    problem_.speed = instance.speed;
+    problem_.time_unit = instance.time_unit;
+    problem_.sample_rate = instance.sample_rate;
+    problem_.eps = eps;
+    problem_.extent = extent;
+    problem_.speed_per_unit = instance.speed_per_time_unit();
+    for (int j = 0; j < instance.num_signals(); ++j) {
+      SignalData signal;
+      for (int i = 0; i < n_; ++i) {
+        if (!instance.heard(i, j)) continue;
+        signal.heard.push_back(i);
+        signal.time.push_back(instance.times(i, j));
+        signal.range.push_back(problem_.speed_per_unit * instance.times(i, j));
+      }
+      signals_.push_back(std::move(signal));
+    }
+  }
+
+  Cell root() const override {
+    const double r = problem_.extent;
+    Cell cell;
+    cell.lo.assign(static_cast<std::size_t>(2 * n_ - 3), -r);
+    cell.hi.assign(static_cast<std::size_t>(2 * n_ - 3), r);
+    cell.lo[0] = 0;  // receiver 2 on the positive x-axis
+    if (n_ >= 3) cell.lo[2] = 0;  // receiver 3 in the upper half plane
+    cell.witness.assign(signals_.size(), 0.5);
+    return cell;
+  }
+
+  std::unique_ptr<CellTest> make_test() const override { return std::make_unique<BandCellTest>(*this); }
+
+  // Receiver k (0-based) of a cell: 0 is the origin, 1 has x only, then (x, y) pairs.
+  void receiver_boxes(const std::vector<double>& lo, const std::vector<double>& hi,
+                      std::vector<ReceiverBox>* boxes) const {
+    boxes->resize(static_cast<std::size_t>(n_));
+    for (int i = 0; i < n_; ++i) {
+      ReceiverBox& b = (*boxes)[static_cast<std::size_t>(i)];
+      b = ReceiverBox{};
+      if (i >= 1) {
+        const std::size_t x = i == 1 ? 0 : static_cast<std::size_t>(2 * i - 3);
+        b.x_lo = lo[x], b.x_hi = hi[x];
+        if (i >= 2) b.y_lo = lo[x + 1], b.y_hi = hi[x + 1];
+      }
+      b.cx = 0.5 * (b.x_lo + b.x_hi);
+      b.cy = 0.5 * (b.y_lo + b.y_hi);
+      const double hx = b.x_hi - b.cx, hy = b.y_hi - b.cy;
+      b.radius = std::sqrt(hx * hx + hy * hy) * (1 + 1e-15);  // the certificate recomputes it rigorously
+    }
+  }
+
+  Configuration start(const Box& box) const override;
+
+  Eigen::VectorXd coordinates(const Configuration& configuration) const override {
+    return gauge_coordinates(configuration.receivers);
+  }
+
+  std::vector<std::string> variables() const override { return gauge_variable_names(n_, ""); }
+
+  const BandProblem& problem() const { return problem_; }
+  const std::vector<SignalData>& signals() const { return signals_; }
+  int n() const { return n_; }
+
+ private:
+  int n_;
+  BandProblem problem_;
+  std::vector<SignalData> signals_;
+};
+
+BandCellTest::BandCellTest(const BandReceiverSide& side) : side_(side), tester_(side.problem()) {}
+
+bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
+  side_.receiver_boxes(cell.lo, cell.hi, &boxes_);
+  for (int i = 1; i < side_.n(); ++i) {
+    if (certainly_outside_extent(boxes_[static_cast<std::size_t>(i)], side_.problem().extent)) return false;
+  }
+  const std::vector<SignalData>& signals = side_.signals();
+  for (std::size_t j = 0; j < signals.size(); ++j) {
+    if (tester_.test(signals[j], boxes_, &cell.witness[j]) != Verdict::kEmpty) continue;
+    if (tester_.certify_last_empty(signals[j], boxes_)) return false;
+    ++*uncertified;
+  }
+  return true;
+}
+
+// How far the emission times implied by a source at (x, y) spread (range units).
+double spread_at(const SignalData& signal, const Eigen::MatrixXd& receivers, double x, double y) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t k = 0; k < signal.heard.size(); ++k) {
+    const double u = signal.range[k] - std::hypot(receivers(0, signal.heard[k]) - x, receivers(1, signal.heard[k]) - y);
+    lo = std::min(lo, u), hi = std::max(hi, u);
+  }
+  return hi - lo;
+}
+
+// Starting sources for a representative: in each of 8 sectors around receiver 1, the point of a
+// polar grid whose implied emission times spread least.
+std::vector<Eigen::Vector2d> sector_starts(const SignalData& signal, const Eigen::MatrixXd& receivers, double extent) {
+  std::vector<Eigen::Vector2d> starts;
+  for (int sector = 0; sector < 8; ++sector) {
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Vector2d point(0, 0);
+    for (int a = 0; a < 16; ++a) {
+      const double angle = 2 * std::numbers::pi * (sector * 16 + a) / 128;
+      for (int r = 1; r <= 64; ++r) {
+        const double sx = extent * r / 64 * std::cos(angle), sy = extent * r / 64 * std::sin(angle);
+        const double spread = spread_at(signal, receivers, sx, sy);
+        if (spread < best) best = spread, point = {sx, sy};
+      }
+    }
+    starts.push_back(point);
+  }
+  return starts;
+}
+
+// Least squares for one source and its emission (range units) with the receivers fixed:
+// Gauss-Newton on sum (d_i - w - |M_i - S|)^2 from `source`; returns the final cost.
+double fit_source(const SignalData& signal, const Eigen::MatrixXd& receivers, Eigen::Vector2d* source) {
+  const std::size_t k = signal.heard.size();
+  auto cost_at = [&](const Eigen::Vector2d& s, double* w_out) {
+    double w = 0;
+    for (std::size_t i = 0; i < k; ++i) w += signal.range[i] - (receivers.col(signal.heard[i]) - s).norm();
+    w /= static_cast<double>(k);  // the best emission for this source
+    double cost = 0;
+    for (std::size_t i = 0; i < k; ++i) {
+      const double r = signal.range[i] - w - (receivers.col(signal.heard[i]) - s).norm();
+      cost += r * r;
+    }
+    if (w_out) *w_out = w;
+    return cost;
+  };
+  double cost = cost_at(*source, nullptr);
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    double w = 0;
+    cost_at(*source, &w);
+    Eigen::MatrixXd jacobian(static_cast<Eigen::Index>(k), 3);
+    Eigen::VectorXd residual(static_cast<Eigen::Index>(k));
+    for (std::size_t i = 0; i < k; ++i) {
+      const Eigen::Vector2d diff = *source - receivers.col(signal.heard[i]);
+      const double distance = std::max(diff.norm(), 1e-300);
+      residual(static_cast<Eigen::Index>(i)) = signal.range[i] - w - distance;
+      jacobian.row(static_cast<Eigen::Index>(i)) << -diff.x() / distance, -diff.y() / distance, -1;
+    }
+    const Eigen::Vector3d step = jacobian.colPivHouseholderQr().solve(-residual);
+    bool improved = false;
+    for (double scale = 1; scale > 1e-4 && !improved; scale /= 4) {
+      const Eigen::Vector2d trial = *source + scale * step.head<2>();
+      const double trial_cost = cost_at(trial, nullptr);
+      if (trial_cost < cost) *source = trial, cost = trial_cost, improved = true;
+    }
+    if (!improved) break;
+  }
+  return cost;
+}
+
+Configuration BandReceiverSide::start(const Box& box) const {
+  const std::vector<double> lo(box.lower.data(), box.lower.data() + box.lower.size());
+  const std::vector<double> hi(box.upper.data(), box.upper.data() + box.upper.size());
+  std::vector<ReceiverBox> boxes;
+  receiver_boxes(lo, hi, &boxes);
+  BandTester tester(problem_);
+  const double c = problem_.speed_per_unit;
+  const int m = static_cast<int>(signals_.size());
+
+  Configuration start;
+  start.receivers = points_at(0.5 * (box.lower + box.upper), n_);
+  start.sources = Eigen::MatrixXd::Zero(2, m);
+  start.emission_times = Eigen::VectorXd::Zero(m);
+  for (int j = 0; j < m; ++j) {
+    const SignalData& signal = signals_[static_cast<std::size_t>(j)];
+    double witness = 0.5, x = 0, y = 0;
+    const bool found = tester.test(signal, boxes, &witness) == Verdict::kFeasible &&
+                       tester.source_along(signal, boxes, witness, &x, &y);
+    // Several starts (the band test's point, and the best grid point in each of 8 sectors
+    // around receiver 1), each fitted with the receivers fixed; the best fit seeds the source.
+    std::vector<Eigen::Vector2d> starts = sector_starts(signal, start.receivers, problem_.extent);
+    if (found) starts.emplace_back(x, y);
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (Eigen::Vector2d s : starts) {
+      const double cost = fit_source(signal, start.receivers, &s);
+      if (cost < best_cost) best_cost = cost, x = s.x(), y = s.y();
+    }
+    start.sources(0, j) = x;
+    start.sources(1, j) = y;
+    double sum = 0;
+    for (std::size_t k = 0; k < signal.heard.size(); ++k) {
+      sum += signal.time[k] - (start.receivers.col(signal.heard[k]) - start.sources.col(j)).norm() / c;
+    }
+    start.emission_times(j) = signal.heard.empty() ? 0.0 : sum / static_cast<double>(signal.heard.size());
+  }
+  return start;
+}
+
+}  // namespace
+
+std::unique_ptr<Side> make_band_receiver_side(const Instance& instance, double eps, double extent) {
+  return std::make_unique<BandReceiverSide>(instance, eps, extent);
+}
+
+}  // namespace tdoa::search

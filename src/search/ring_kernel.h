@@ -1,0 +1,28 @@
+// The ring test's geometry, written once for any number type (double for the fast test,
+// CGAL::Interval_nt for the certificate): whether an axis-aligned box of free-point positions
+// lies outside a ring around a box of centres. With the nearest and farthest distances between
+// the two boxes, it is outside when the nearest exceeds the ring's outer radius or the farthest
+// falls short of its inner radius; distances between boxes take every value in between.
+#pragma once
+
+#include "search/band_kernel.h"
+#include "search/ring_test.h"
+
+namespace tdoa::search::kernel {
+
+// `lo` and `hi` bound the allowed distance from outside (the certificate rounds them outwards).
+template <class Ops, class NT>
+bool quad_outside_ring(double x_lo, double x_hi, double y_lo, double y_hi, const PointBox& p, double lo,
+                       double hi) {
+  if (hi < 0) return true;
+  const NT zero = Ops::from(0);
+  const NT gx = Ops::max(Ops::max(NT(x_lo) - p.x_hi, NT(p.x_lo) - x_hi), zero);
+  const NT gy = Ops::max(Ops::max(NT(y_lo) - p.y_hi, NT(p.y_lo) - y_hi), zero);
+  if (Ops::certainly_less(NT(hi) * hi, gx * gx + gy * gy)) return true;
+  if (lo <= 0) return false;
+  const NT fx = Ops::max(NT(x_hi) - p.x_lo, NT(p.x_hi) - x_lo);
+  const NT fy = Ops::max(NT(y_hi) - p.y_lo, NT(p.y_hi) - y_lo);
+  return Ops::certainly_less(fx * fx + fy * fy, NT(lo) * lo);
+}
+
+}  // namespace tdoa::search::kernel

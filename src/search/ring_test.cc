@@ -1,0 +1,80 @@
+#include "search/ring_test.h"
+
+#include "search/ring_kernel.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tdoa::search {
+namespace {
+
+constexpr int kMaxDepth = 40;        // quadrants below 2^-40 of the bound: give up, keep the box
+constexpr int kMaxQuads = 1 << 14;   // quadrants per test: give up, keep the box
+
+// Whether the point (x, y) satisfies every ring for some centre in its box: the distances from a
+// point to a box fill [nearest, farthest].
+bool point_fits(const std::vector<Ring>& rings, const std::vector<PointBox>& boxes, const double* lo,
+                const double* hi, double x, double y) {
+  for (std::size_t k = 0; k < rings.size(); ++k) {
+    const PointBox& p = boxes[static_cast<std::size_t>(rings[k].point)];
+    const double gx = std::max({p.x_lo - x, x - p.x_hi, 0.0}), gy = std::max({p.y_lo - y, y - p.y_hi, 0.0});
+    if (gx * gx + gy * gy > hi[k] * hi[k] || hi[k] < 0) return false;
+    if (lo[k] <= 0) continue;
+    const double fx = std::max(p.x_hi - x, x - p.x_lo), fy = std::max(p.y_hi - y, y - p.y_lo);
+    if (fx * fx + fy * fy < lo[k] * lo[k]) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Verdict RingTester::test(const std::vector<Ring>& rings, const std::vector<PointBox>& boxes, double* wx,
+                         double* wy) {
+  const double c = problem_.speed_per_unit;
+  const double tau = c * problem_.eps;
+  lo_.resize(rings.size());
+  hi_.resize(rings.size());
+  for (std::size_t k = 0; k < rings.size(); ++k) {
+    const Ring& ring = rings[k];
+    if (ring.extent) {
+      lo_[k] = 0, hi_[k] = problem_.extent;
+      continue;
+    }
+    const PointBox& p = boxes[static_cast<std::size_t>(ring.point)];
+    const double d = c * ring.time;
+    lo_[k] = d - tau - p.w_hi;
+    hi_[k] = d + tau - p.w_lo;
+  }
+  if (std::isfinite(*wx) && point_fits(rings, boxes, lo_.data(), hi_.data(), *wx, *wy)) return Verdict::kFeasible;
+
+  const double b = problem_.bound;
+  stack_.assign(1, Quad{-b, b, -b, b, 0});
+  empty_leaves_.clear();
+  int quads = 0;
+  while (!stack_.empty()) {
+    const Quad q = stack_.back();
+    stack_.pop_back();
+    bool outside = false;
+    for (std::size_t k = 0; k < rings.size() && !outside; ++k) {
+      outside = kernel::quad_outside_ring<kernel::DoubleOps, double>(
+          q.x_lo, q.x_hi, q.y_lo, q.y_hi, boxes[static_cast<std::size_t>(rings[k].point)], lo_[k], hi_[k]);
+    }
+    if (outside) {
+      empty_leaves_.push_back(q);
+      continue;
+    }
+    const double mx = 0.5 * (q.x_lo + q.x_hi), my = 0.5 * (q.y_lo + q.y_hi);
+    if (point_fits(rings, boxes, lo_.data(), hi_.data(), mx, my)) {
+      *wx = mx, *wy = my;
+      return Verdict::kFeasible;
+    }
+    if (q.depth >= kMaxDepth || ++quads > kMaxQuads) return Verdict::kUnknown;
+    stack_.push_back({mx, q.x_hi, my, q.y_hi, q.depth + 1});
+    stack_.push_back({q.x_lo, mx, my, q.y_hi, q.depth + 1});
+    stack_.push_back({mx, q.x_hi, q.y_lo, my, q.depth + 1});
+    stack_.push_back({q.x_lo, mx, q.y_lo, my, q.depth + 1});
+  }
+  return Verdict::kEmpty;
+}
+
+}  // namespace tdoa::search

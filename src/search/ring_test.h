@@ -1,0 +1,64 @@
+// Does any position of one free point satisfy all its rings, given boxes for the searched points?
+// The sender side's per-receiver test (and the receiver side's per-source test for TOA data): the
+// free point Q must lie in every annulus | |Q - P_k| - (c t_k - w_k) | <= c eps, for some P_k in its
+// box and some offset w_k (an emission time, in range units) in its interval. The fast test in
+// double precision, and the certificate that must confirm every "empty" before a box is pruned.
+#pragma once
+
+#include "search/band_test.h"
+
+#include <tdoa/instance.h>
+
+#include <vector>
+
+namespace tdoa::search {
+
+// A searched point's box, and the interval of its offset (zero width and value without offsets).
+struct PointBox {
+  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
+  double w_lo = 0, w_hi = 0;
+};
+
+// One constraint on the free point: its distance to searched point `point` lies in
+// [c time - c eps - w_hi, c time + c eps - w_lo], or, for an extent ring, in [0, extent].
+struct Ring {
+  int point = 0;
+  double time = 0;       // time units, as in the instance
+  bool extent = false;
+};
+
+// What the test needs of the instance, fixed for a whole search.
+struct RingProblem {
+  double speed = 1;
+  TimeUnit time_unit = TimeUnit::kSeconds;
+  double sample_rate = 0;
+  double eps = 0;            // time units
+  double extent = 1;         // the radius of extent rings
+  double bound = 1;          // the free point lies in [-bound, bound]^2
+  double speed_per_unit = 1;
+};
+
+// Scratch space and the last proof of emptiness; one per thread.
+class RingTester {
+ public:
+  explicit RingTester(const RingProblem& problem) : problem_(problem) {}
+
+  // Tests one free point. (*wx, *wy) is a position tried first (skipped if NaN) and updated to
+  // the feasible position found.
+  Verdict test(const std::vector<Ring>& rings, const std::vector<PointBox>& boxes, double* wx, double* wy);
+
+  // After test() returned kEmpty: re-checks every quadrant of that proof in interval arithmetic
+  // under protected rounding, with data and tolerance enclosed rigorously. True only if certain.
+  bool certify_last_empty(const std::vector<Ring>& rings, const std::vector<PointBox>& boxes) const;
+
+ private:
+  struct Quad {
+    double x_lo, x_hi, y_lo, y_hi;
+    int depth;
+  };
+  const RingProblem& problem_;
+  std::vector<double> lo_, hi_;  // each ring's distance range, double precision
+  std::vector<Quad> stack_, empty_leaves_;
+};
+
+}  // namespace tdoa::search

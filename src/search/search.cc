@@ -1,0 +1,283 @@
+// The search driver shared by both sides: resolves eps, extent and width, picks the side, runs the
+// engine, then groups the solution boxes into clusters with a refined, verified representative
+// each, and decides the status.
+#include "search/clusters.h"
+#include "search/engine.h"
+#include "search/search_side.h"
+
+#include <tdoa/refine.h>
+#include <tdoa/search.h>
+#include <tdoa/verify.h>
+
+#include <tbb/info.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace tdoa {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+int degrees_of_freedom(const Instance& instance) {
+  int heard = 0;
+  for (int j = 0; j < instance.num_signals(); ++j) heard += instance.num_heard(j);
+  const int unknowns = 2 * instance.num_receivers() - 3 + instance.num_signals() * (instance.mode == Mode::kToa ? 2 : 3);
+  return unknowns - heard;
+}
+
+int receiver_dims(const Instance& instance) { return 2 * instance.num_receivers() - 3; }
+int sender_dims(const Instance& instance) {
+  return 2 * instance.num_signals() - 3 + (instance.mode == Mode::kTdoa ? instance.num_signals() : 0);
+}
+
+double default_extent(const Instance& instance) {
+  // Receivers are at least |d_k - d_1| apart; four times the largest such gap is a stated guess.
+  const double c = instance.speed_per_time_unit();
+  double largest = 0;
+  for (int j = 0; j < instance.num_signals(); ++j) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int i = 0; i < instance.num_receivers(); ++i) {
+      if (instance.heard(i, j)) lo = std::min(lo, instance.times(i, j)), hi = std::max(hi, instance.times(i, j));
+    }
+    if (hi >= lo) largest = std::max(largest, c * (hi - lo));
+  }
+  if (instance.mode == Mode::kToa) {  // times of flight are distances themselves
+    for (int j = 0; j < instance.num_signals(); ++j) {
+      for (int i = 0; i < instance.num_receivers(); ++i) {
+        if (instance.heard(i, j)) largest = std::max(largest, c * std::abs(instance.times(i, j)) / 2);
+      }
+    }
+  }
+  return largest > 0 ? 4 * largest : 1.0;
+}
+
+// Clusters, largest first, each with a representative refined from its most central box.
+std::vector<SearchCluster> make_clusters(const Instance& instance, const search::Side& side,
+                                         const std::vector<Box>& leaves, const SearchResult& result,
+                                         bool keep_boxes) {
+  std::vector<SearchCluster> clusters;
+  const std::vector<std::vector<int>> groups = search::connected_boxes(leaves, 1e-9 * result.extent);
+  for (const std::vector<int>& group : groups) {
+    SearchCluster cluster;
+    cluster.boxes = static_cast<std::int64_t>(group.size());
+    cluster.hull = leaves[static_cast<std::size_t>(group[0])];
+    for (const int index : group) {
+      cluster.hull.lower = cluster.hull.lower.cwiseMin(leaves[static_cast<std::size_t>(index)].lower);
+      cluster.hull.upper = cluster.hull.upper.cwiseMax(leaves[static_cast<std::size_t>(index)].upper);
+    }
+    const Eigen::VectorXd centre = 0.5 * (cluster.hull.lower + cluster.hull.upper);
+    int best = group[0];
+    for (const int index : group) {
+      const Box& box = leaves[static_cast<std::size_t>(index)];
+      const Box& current = leaves[static_cast<std::size_t>(best)];
+      if ((0.5 * (box.lower + box.upper) - centre).squaredNorm() <
+          (0.5 * (current.lower + current.upper) - centre).squaredNorm()) {
+        best = index;
+      }
+    }
+    // Refinement works in the receivers' gauge frame, and may only move the representative
+    // within (a width around) its own cluster.
+    const Configuration start = to_gauge_frame(side.start(leaves[static_cast<std::size_t>(best)]));
+    Configuration refined = start;
+    refine_configuration(instance, &refined);
+    const Eigen::VectorXd x = side.coordinates(refined);
+    const bool inside = x.allFinite() && ((x - cluster.hull.lower).array() >= -result.width).all() &&
+                        ((cluster.hull.upper - x).array() >= -result.width).all();
+    const Configuration& chosen = inside ? refined : start;
+    const VerifyReport report = verify_configuration(instance, chosen, result.eps);
+    cluster.representative.configuration = chosen;
+    cluster.representative.max_residual = report.max_residual;
+    cluster.representative.verified = report.pass;
+    cluster.representative.box = cluster.hull;
+    cluster.representative.box_count = cluster.boxes;
+    if (keep_boxes) {
+      for (const int index : group) cluster.representative.boxes.push_back(leaves[static_cast<std::size_t>(index)]);
+    }
+    clusters.push_back(std::move(cluster));
+  }
+  return clusters;
+}
+
+SearchResult run_search(const Instance& instance, const SearchOptions& options) {
+  if (const std::string error = options.validate(instance); !error.empty()) {
+    throw std::invalid_argument("search: " + error);
+  }
+  const Clock::time_point started = Clock::now();
+  SearchResult result;
+  result.side = options.side;
+  if (result.side == SearchSide::kAuto) {
+    const SideChoice choice = choose_side(instance);
+    result.side = choice.side;
+    result.side_reason = choice.reason;
+  }
+  result.eps = options.eps ? *options.eps : *instance.eps;
+  const double c = instance.speed_per_time_unit();
+  if (options.extent) {
+    result.extent = *options.extent;
+  } else if (instance.extent) {
+    result.extent = *instance.extent;
+  } else {
+    result.extent = default_extent(instance);
+    result.extent_defaulted = true;
+  }
+  result.width = options.width ? *options.width : std::max(c * result.eps, 1e-4 * result.extent);
+  result.degrees_of_freedom = degrees_of_freedom(instance);
+  result.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+
+  std::unique_ptr<search::Side> side;
+  if (result.side == SearchSide::kSenders) side = search::make_ring_sender_side(instance, result.eps, result.extent);
+  else if (instance.mode == Mode::kToa) side = search::make_ring_receiver_side(instance, result.eps, result.extent);
+  else side = search::make_band_receiver_side(instance, result.eps, result.extent);
+  result.variables = side->variables();
+
+  search::Exploration exploration = search::explore(
+      side->root(), [&side] { return side->make_test(); }, options, result.width, result.threads, started);
+  result.nodes = exploration.nodes;
+  result.uncertified = exploration.uncertified;
+  result.max_open = exploration.max_open;
+  result.open = std::move(exploration.open);
+  result.clusters = make_clusters(instance, *side, exploration.leaves, result, options.keep_boxes);
+  if (options.keep_boxes) result.boxes = std::move(exploration.leaves);
+
+  if (exploration.stopped) {
+    result.status = SearchStatus::kIncomplete;
+    result.message = "stopped by a limit: " + std::to_string(result.open.size()) + " cells still open";
+  } else if (result.clusters.empty()) {
+    result.status = SearchStatus::kInfeasible;
+    result.message = "proven: no configuration within the extent explains the data at this eps";
+  } else if (result.clusters.size() == 1 && result.degrees_of_freedom <= 0) {
+    result.status = SearchStatus::kUnique;
+    result.message = "one cluster";
+  } else {
+    result.status = SearchStatus::kAmbiguous;
+    result.message = std::to_string(result.clusters.size()) + " cluster(s)";
+    if (result.degrees_of_freedom > 0) {
+      result.message += "; under-determined: " + std::to_string(result.degrees_of_freedom) +
+                        " more unknowns than heard entries, so solutions form a continuum";
+    }
+  }
+  int unverified = 0;
+  for (const SearchCluster& cluster : result.clusters) unverified += cluster.representative.verified ? 0 : 1;
+  if (unverified > 0) {
+    result.message += "; " + std::to_string(unverified) + " representative(s) not verified at eps (a smaller "
+                      "width may exclude them)";
+  }
+  result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  return result;
+}
+
+// Mean over tested points of (entries seen - unknowns of the point): how over-determined the
+// side's per-point tests are. Receiver side: per signal, heard - 3 (source and time; - 2 for TOA);
+// sender side: per receiver, heard - 2.
+double test_margin(const Instance& instance, SearchSide side) {
+  const int n = instance.num_receivers(), m = instance.num_signals();
+  double sum = 0;
+  if (side == SearchSide::kReceivers) {
+    for (int j = 0; j < m; ++j) sum += instance.num_heard(j) - (instance.mode == Mode::kToa ? 2 : 3);
+    return m > 0 ? sum / m : 0;
+  }
+  for (int i = 0; i < n; ++i) {
+    int heard = 0;
+    for (int j = 0; j < m; ++j) heard += instance.heard(i, j) ? 1 : 0;
+    sum += heard - 2;
+  }
+  return n > 0 ? sum / n : 0;
+}
+
+std::string figure(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", value);
+  return buffer;
+}
+
+}  // namespace
+
+Eigen::VectorXd search_coordinates(const Eigen::MatrixXd& receivers) {
+  const int n = static_cast<int>(receivers.cols());
+  Eigen::VectorXd x(std::max(0, 2 * n - 3));
+  if (n >= 2) x(0) = receivers(0, 1);
+  for (int i = 2; i < n; ++i) {
+    x(2 * i - 3) = receivers(0, i);
+    x(2 * i - 2) = receivers(1, i);
+  }
+  return x;
+}
+
+const char* to_string(SearchStatus status) {
+  switch (status) {
+    case SearchStatus::kUnique: return "UNIQUE";
+    case SearchStatus::kAmbiguous: return "AMBIGUOUS";
+    case SearchStatus::kInfeasible: return "INFEASIBLE";
+    case SearchStatus::kIncomplete: return "INCOMPLETE";
+  }
+  return "?";
+}
+
+const char* to_string(SearchSide side) {
+  switch (side) {
+    case SearchSide::kAuto: return "auto";
+    case SearchSide::kReceivers: return "receivers";
+    case SearchSide::kSenders: return "senders";
+  }
+  return "?";
+}
+
+SideChoice choose_side(const Instance& instance) {
+  const int r = receiver_dims(instance), s = sender_dims(instance);
+  SideChoice choice;
+  if (instance.num_signals() < 3) choice.side = SearchSide::kReceivers;
+  else if (instance.num_receivers() < 3) choice.side = SearchSide::kSenders;
+  else if (r != s) choice.side = r < s ? SearchSide::kReceivers : SearchSide::kSenders;
+  else {
+    choice.side = test_margin(instance, SearchSide::kSenders) > test_margin(instance, SearchSide::kReceivers)
+                      ? SearchSide::kSenders
+                      : SearchSide::kReceivers;
+  }
+  int missing = 0;
+  for (int j = 0; j < instance.num_signals(); ++j) missing += instance.num_receivers() - instance.num_heard(j);
+  choice.reason = std::string(to_string(choice.side)) + ": receivers would search " + std::to_string(r) +
+                  " dimensions (2n-3), senders " + std::to_string(s) +
+                  (instance.mode == Mode::kTdoa ? " (3m-3: positions and emission times)" : " (2m-3)");
+  if (r == s) {
+    choice.reason += "; a tie, so the side whose tests see more entries per unknown (receivers " +
+                     figure(test_margin(instance, SearchSide::kReceivers)) + ", senders " +
+                     figure(test_margin(instance, SearchSide::kSenders)) + ")";
+  }
+  if (missing > 0) choice.reason += "; " + std::to_string(missing) + " entries missing";
+  return choice;
+}
+
+std::string SearchOptions::validate(const Instance& instance) const {
+  if (instance.dim != 2) return "the search works in the plane (dim 2); this instance has dim 3";
+  const SearchSide chosen = side == SearchSide::kAuto ? choose_side(instance).side : side;
+  if (chosen == SearchSide::kReceivers && instance.num_receivers() < 3) return "the receiver side needs at least 3 receivers";
+  if (chosen == SearchSide::kSenders && instance.num_signals() < 3) return "the sender side needs at least 3 signals";
+  if (!eps && !instance.eps) return "no eps: give --eps or '# eps:' in the instance";
+  const double e = eps ? *eps : *instance.eps;
+  if (!(e >= 0) || !std::isfinite(e)) return "eps must be finite and not negative";
+  if (extent && !(*extent > 0 && std::isfinite(*extent))) return "extent must be positive";
+  if (width && !(*width > 0 && std::isfinite(*width))) return "width must be positive";
+  if (threads < 0) return "threads must not be negative";
+  if (!(max_seconds > 0)) return "max_seconds must be positive";
+  if (max_nodes < 0 || max_memory <= 0) return "limits must be positive";
+  return "";
+}
+
+SearchResult certified_search(const Instance& instance, const SearchOptions& options) { return run_search(instance, options); }
+
+SearchResult search_receivers(const Instance& instance, const SearchOptions& options) {
+  SearchOptions fixed = options;
+  fixed.side = SearchSide::kReceivers;
+  return run_search(instance, fixed);
+}
+
+SearchResult search_senders(const Instance& instance, const SearchOptions& options) {
+  SearchOptions fixed = options;
+  fixed.side = SearchSide::kSenders;
+  return run_search(instance, fixed);
+}
+
+}  // namespace tdoa

@@ -1,0 +1,50 @@
+// One side of the search: which coordinates are searched, how a cell is tested, and how a
+// solution box becomes a configuration. The receiver side tests each signal with hyperbolic bands
+// (band_test.h); the ring sides test each free point with annuli (ring_test.h).
+#pragma once
+
+#include "search/engine.h"
+
+#include <tdoa/configuration.h>
+#include <tdoa/instance.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace tdoa::search {
+
+class Side {
+ public:
+  virtual ~Side() = default;
+  virtual Cell root() const = 0;
+  virtual std::unique_ptr<CellTest> make_test() const = 0;
+  // A configuration to refine from, at the centre of a solution box; any Euclidean frame.
+  virtual Configuration start(const Box& box) const = 0;
+  // The search coordinates of a configuration given in any Euclidean frame.
+  virtual Eigen::VectorXd coordinates(const Configuration& configuration) const = 0;
+  // Names of the search coordinates, in order ("x2", "x3", "y3", ... or "sx2", ..., "w1", ...).
+  virtual std::vector<std::string> variables() const = 0;
+};
+
+// TDOA receivers, tested signal by signal with hyperbolic bands around a focus.
+std::unique_ptr<Side> make_band_receiver_side(const Instance& instance, double eps, double extent);
+
+// Ring sides: the searched points' coordinates (and, for TDOA senders, the emission times) are
+// searched; every other point is tested on its own against annuli. Senders: TDOA or TOA;
+// receivers: TOA only (TDOA receivers use the band side).
+std::unique_ptr<Side> make_ring_sender_side(const Instance& instance, double eps, double extent);
+std::unique_ptr<Side> make_ring_receiver_side(const Instance& instance, double eps, double extent);
+
+// The gauge coordinates (p2.x, p3.x, p3.y, p4.x, ...) of planar points given in any frame, after
+// moving point 1 to the origin, point 2 onto the positive x-axis and point 3 into the upper half
+// plane (to_gauge_frame applied to the points themselves).
+Eigen::VectorXd gauge_coordinates(const Eigen::MatrixXd& points);
+
+// Points (2 x k) at the gauge coordinates x: the inverse of gauge_coordinates in the gauge frame.
+Eigen::MatrixXd points_at(const Eigen::VectorXd& x, int k);
+
+// Names "<prefix>x2", "<prefix>x3", "<prefix>y3", ... of the gauge coordinates of k points.
+std::vector<std::string> gauge_variable_names(int k, const std::string& prefix);
+
+}  // namespace tdoa::search
