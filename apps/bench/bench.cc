@@ -6,8 +6,10 @@
 //   tdoa-bench band       nanoseconds per signal of the band test beside the one-point floor.
 //   tdoa-bench farfield   the far-field studies of Kuang et al. (far_field_bench.cc).
 //   tdoa-bench minimal    the minimal solvers' study of Ask et al. (minimal_bench.cc).
+//   tdoa-bench sides      the sender side and TOA, both sides side by side (sides_bench.cc).
 #include "far_field_bench.h"
 #include "minimal_bench.h"
+#include "sides_bench.h"
 #include "statistics.h"
 #include "search/band_test.h"
 
@@ -252,10 +254,13 @@ int main(int argc, char** argv) {
   const auto run_far_field = tdoa::bench::add_far_field_command(app, &far_field);
   CLI::App* minimal = nullptr;
   const auto run_minimal = tdoa::bench::add_minimal_command(app, &minimal);
+  CLI::App* sides = nullptr;
+  const auto run_sides = tdoa::bench::add_sides_command(app, &sides);
 
   CLI11_PARSE(app, argc, argv);
   if (far_field->parsed()) return run_far_field();
   if (minimal->parsed()) return run_minimal();
+  if (sides->parsed()) return run_sides();
   if (protocol->parsed()) return run_protocol(p);
   if (precision->parsed()) return run_precision(signals, seed, threads, precision_csv);
   return run_band(receivers, radius, repeats);

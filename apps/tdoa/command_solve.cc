@@ -1,4 +1,5 @@
-// tdoa solve FILE: the certified receiver search, with a readable summary and a result file.
+// tdoa solve FILE: the certified search (receiver or sender side), with a readable summary and a
+// result file.
 #include "commands.h"
 #include "report.h"
 
@@ -28,6 +29,8 @@ struct SolveArguments {
   double extent = 0, width = 0;
   int threads = 0;
   std::string strategy = "default";
+  std::string side = "auto";
+  bool toa = false;
   std::string out;
   bool boxes = false, quiet = false;
   double max_seconds = std::numeric_limits<double>::infinity();
@@ -37,8 +40,18 @@ struct SolveArguments {
 
 std::string coordinate_range(double lo, double hi) { return "[" + figure(lo) + ", " + figure(hi) + "]"; }
 
+// The ranges of point i's searched coordinates in a cluster's hull (gauge order x2, x3, y3, ...).
+void point_ranges(const Box& hull, int i, std::string* xr, std::string* yr) {
+  *xr = *yr = "fixed";
+  if (i < 1) return;
+  const int x = i == 1 ? 0 : 2 * i - 3;
+  *xr = coordinate_range(hull.lower(x), hull.upper(x));
+  if (i >= 2) *yr = coordinate_range(hull.lower(x + 1), hull.upper(x + 1));
+}
+
 void print_summary(const Instance& instance, const SearchResult& result) {
   std::cout << result.brief_report();
+  const bool senders = result.side == SearchSide::kSenders;
   for (std::size_t k = 0; k < result.clusters.size(); ++k) {
     const SearchCluster& cluster = result.clusters[k];
     const Solution& s = cluster.representative;
@@ -49,17 +62,27 @@ void print_summary(const Instance& instance, const SearchResult& result) {
       std::cout << "  (" << result.clusters.size() - k - 1 << " more clusters in the result file)\n";
       break;
     }
-    std::printf("  %-12s %14s %14s   %-26s %-26s\n", "receiver", "x", "y", "x range", "y range");
+    // Ranges are those of the searched side, in its own gauge; the representative is in the
+    // receivers' gauge either way.
+    std::printf("  %-12s %14s %14s   %-26s %-26s\n", "receiver", "x", "y", senders ? "" : "x range",
+                senders ? "" : "y range");
     for (int i = 0; i < instance.num_receivers(); ++i) {
-      std::string xr = "fixed", yr = "fixed";
-      if (i >= 1) {
-        const int x = i == 1 ? 0 : 2 * i - 3;
-        xr = coordinate_range(cluster.hull.lower(x), cluster.hull.upper(x));
-        if (i >= 2) yr = coordinate_range(cluster.hull.lower(x + 1), cluster.hull.upper(x + 1));
-      }
+      std::string xr, yr;
+      if (!senders) point_ranges(cluster.hull, i, &xr, &yr);
       std::printf("  %-12s %14.6g %14.6g   %-26s %-26s\n", instance.receivers[static_cast<std::size_t>(i)].c_str(),
                   s.configuration.receivers(0, i), s.configuration.receivers(1, i), xr.c_str(), yr.c_str());
     }
+    if (!senders) continue;
+    // The searched coordinates (senders' gauge; a = the anchor receiver, w = emission times).
+    std::string line = "  searched:";
+    for (std::size_t v = 0; v < result.variables.size(); ++v) {
+      const std::string item = " " + result.variables[v] + " " +
+                               coordinate_range(cluster.hull.lower(static_cast<Eigen::Index>(v)),
+                                                cluster.hull.upper(static_cast<Eigen::Index>(v)));
+      if (line.size() + item.size() > 100) std::cout << line << "\n", line = "           ";
+      line += item;
+    }
+    std::cout << line << "\n";
   }
 }
 
@@ -67,7 +90,7 @@ void print_summary(const Instance& instance, const SearchResult& result) {
 
 Run add_solve_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
-      "solve", "Certified search for every receiver configuration that explains the data (plane, TDOA)");
+      "solve", "Certified search for every configuration that explains the data (plane; TDOA or TOA)");
   auto a = std::make_shared<SolveArguments>();
   command->add_option("instance", a->instance, "Instance file")->required();
   command->add_option("--eps", a->eps,
@@ -78,6 +101,11 @@ Run add_solve_command(CLI::App& app) {
   command->add_option("--threads", a->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
   command->add_option("--strategy", a->strategy, "default, or paper (Schindelhauer & Wendeberg's Algorithm 1)")
       ->check(CLI::IsMember({"default", "paper"}))->capture_default_str();
+  command->add_option("--side", a->side,
+                      "receivers (search receiver coordinates), senders (sender coordinates and emission "
+                      "times), or auto (fewer search dimensions; printed with the reason)")
+      ->check(CLI::IsMember({"auto", "receivers", "senders"}))->capture_default_str();
+  command->add_flag("--toa", a->toa, "Known emission times: the times are times of flight (as '# mode: toa')");
   command->add_option("-o,--out", a->out, "Write the result (JSON) here");
   command->add_flag("--boxes", a->boxes, "Include every solution box in the result file");
   command->add_option("--max-seconds", a->max_seconds, "Stop after this many seconds (INCOMPLETE)");
@@ -86,8 +114,11 @@ Run add_solve_command(CLI::App& app) {
   command->add_flag("-q,--quiet", a->quiet, "No progress line");
 
   return [a] {
-    const Instance instance = read_instance(a->instance);
+    Instance instance = read_instance(a->instance);
+    if (a->toa) instance.mode = Mode::kToa;
     SearchOptions options;
+    options.side = a->side == "senders" ? SearchSide::kSenders
+                   : a->side == "receivers" ? SearchSide::kReceivers : SearchSide::kAuto;
     const bool auto_eps = a->eps == "auto";
     if (!a->eps.empty() && !auto_eps) {
       char* end = nullptr;
@@ -124,14 +155,14 @@ Run add_solve_command(CLI::App& app) {
       fit = fit_eps(instance, fit_options);
       result = fit.at_hi;
     } else {
-      result = search_receivers(instance, options);
+      result = certified_search(instance, options);
     }
     std::signal(SIGINT, SIG_DFL);
     if (options.progress) std::fprintf(stderr, "\n");
     if (interrupted.load()) std::cout << "interrupted (Ctrl-C)\n";
 
     std::cout << "solve " << a->instance << " (" << instance.num_receivers() << " receivers, "
-              << instance.num_signals() << " signals)\n";
+              << instance.num_signals() << " signals, " << to_string(instance.mode) << ")\n";
     if (auto_eps) {
       const std::string unit = to_string(instance.time_unit);
       std::cout << "eps auto: " << (fit.bracketed ? "" : "NOT bracketed: ") << fit.message << " after "

@@ -21,7 +21,7 @@ inline constexpr const char* kIncomplete = "INCOMPLETE";  // a limit stopped the
 inline constexpr const char* kTruth = "TRUTH";            // a simulated ground truth
 }  // namespace status
 
-// Axis-aligned box of receiver coordinates in the gauge frame (the search's variables).
+// Axis-aligned box of a search's variables (Result::box_variables names them).
 struct Box {
   Eigen::VectorXd lower;
   Eigen::VectorXd upper;
@@ -63,6 +63,7 @@ struct Result {
   std::optional<double> eps;          // the tolerance the result was computed for
   std::vector<Solution> solutions;    // best first
   std::vector<Box> open;              // INCOMPLETE searches: the cells not yet decided
+  std::vector<std::string> box_variables;  // searches: the coordinates of every box, in order
   Stats stats;
 };
 

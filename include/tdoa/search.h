@@ -102,6 +102,10 @@ struct SearchResult {
 // (see to_gauge_frame): the coordinates result boxes are written in.
 Eigen::VectorXd search_coordinates(const Eigen::MatrixXd& receivers);
 
+// The coordinates a search of `side` (not kAuto) uses for a configuration given in any frame, in
+// the order of SearchResult::variables: to check whether a known configuration lies in a box.
+Eigen::VectorXd search_variables_of(const Instance& instance, SearchSide side, const Configuration& configuration);
+
 // Which side auto picks: the one with fewer search dimensions (receivers 2n - 3; senders 2m - 3,
 // plus m emission times for TDOA); on a tie the side whose per-point tests see more entries per
 // unknown (missing entries weaken them). `reason` says so in one line.

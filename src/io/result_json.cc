@@ -118,6 +118,7 @@ std::string format_result_json(const Result& result) {
   }
   out["solutions"] = std::move(solutions);
   if (!result.open.empty()) out["open"] = boxes_json(result.open);
+  if (!result.box_variables.empty()) out["box_variables"] = result.box_variables;
   out["stats"] = {{"nodes", result.stats.nodes}, {"seconds", result.stats.seconds}, {"threads", result.stats.threads}};
   return out.dump(2) + "\n";
 }
@@ -188,6 +189,14 @@ Result parse_result_json(std::string_view text, const std::string& file) {
     result.solutions.push_back(std::move(solution));
   }
   result.open = read_boxes(root, "open", file);
+  if (root.has("box_variables")) {
+    const io::Json& names = root.get("box_variables");
+    if (!names.is_array()) throw InputError(root.where("box_variables"), "expected an array of names");
+    for (const io::Json& name : names) {
+      if (!name.is_string()) throw InputError(root.where("box_variables"), "expected an array of names");
+      result.box_variables.push_back(name.get<std::string>());
+    }
+  }
   if (root.has("stats")) {
     const io::JsonObjectReader stats(root.get("stats"), file, "/stats");
     if (stats.has("nodes")) result.stats.nodes = stats.integer("nodes", 0, std::int64_t{1} << 62);

@@ -43,7 +43,7 @@ BestFitResult fit_eps(const Instance& instance, const BestFitOptions& options) {
       search.width = coarse && extent > 0 ? std::max(c * eps, 5e-4 * extent) : std::max(0.5 * c * eps, 1e-12);
     }
     ++fit.searches;
-    return search_receivers(instance, search);
+    return certified_search(instance, search);
   };
 
   // Upward until feasible and verified.

@@ -9,7 +9,7 @@ namespace tdoa::search {
 namespace {
 
 constexpr int kMaxDepth = 40;        // quadrants below 2^-40 of the bound: give up, keep the box
-constexpr int kMaxQuads = 1 << 14;   // quadrants per test: give up, keep the box
+constexpr int kMaxQuads = 1 << 18;   // quadrants per test: give up, keep the box
 
 // Whether the point (x, y) satisfies every ring for some centre in its box: the distances from a
 // point to a box fill [nearest, farthest].

@@ -61,4 +61,15 @@ class RingTester {
   std::vector<Quad> stack_, empty_leaves_;
 };
 
+// Certified: true only if no point of box a is within `distance` of a point of box b.
+bool certainly_apart(const PointBox& a, const PointBox& b, double distance);
+
+// For TDOA senders whose emission times are bounded through an anchor receiver A that heard
+// them: w_j = c t_aj - |A - S_j| within c eps, so w_j lies in [c t_aj - c eps - far, c t_aj + c eps
+// - near] with near and far the distances between A's box and S_j's. Sets the offsets of
+// boxes[j] for every j with a finite anchor_times[j]; with `rigorous`, enclosed by interval
+// arithmetic (for certificates), else in double precision.
+void bound_offsets(const RingProblem& problem, const PointBox& anchor, const std::vector<double>& anchor_times,
+                   bool rigorous, std::vector<PointBox>* boxes);
+
 }  // namespace tdoa::search

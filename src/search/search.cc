@@ -29,8 +29,10 @@ int degrees_of_freedom(const Instance& instance) {
 }
 
 int receiver_dims(const Instance& instance) { return 2 * instance.num_receivers() - 3; }
+// 2m - 3 sender coordinates; TDOA adds the anchor receiver (2) and the emission times it missed.
 int sender_dims(const Instance& instance) {
-  return 2 * instance.num_signals() - 3 + (instance.mode == Mode::kTdoa ? instance.num_signals() : 0);
+  if (instance.num_signals() < 3) return 0;
+  return static_cast<int>(search::make_ring_sender_side(instance, 0, 1)->variables().size());
 }
 
 double default_extent(const Instance& instance) {
@@ -206,6 +208,14 @@ Eigen::VectorXd search_coordinates(const Eigen::MatrixXd& receivers) {
   return x;
 }
 
+Eigen::VectorXd search_variables_of(const Instance& instance, SearchSide side, const Configuration& configuration) {
+  std::unique_ptr<search::Side> model;
+  if (side == SearchSide::kSenders) model = search::make_ring_sender_side(instance, 0, 1);
+  else if (instance.mode == Mode::kToa) model = search::make_ring_receiver_side(instance, 0, 1);
+  else model = search::make_band_receiver_side(instance, 0, 1);
+  return model->coordinates(configuration);
+}
+
 const char* to_string(SearchStatus status) {
   switch (status) {
     case SearchStatus::kUnique: return "UNIQUE";
@@ -240,7 +250,8 @@ SideChoice choose_side(const Instance& instance) {
   for (int j = 0; j < instance.num_signals(); ++j) missing += instance.num_receivers() - instance.num_heard(j);
   choice.reason = std::string(to_string(choice.side)) + ": receivers would search " + std::to_string(r) +
                   " dimensions (2n-3), senders " + std::to_string(s) +
-                  (instance.mode == Mode::kTdoa ? " (3m-3: positions and emission times)" : " (2m-3)");
+                  (instance.mode == Mode::kTdoa ? " (2m-3, and 2 for the receiver that bounds the emission times)"
+                                                : " (2m-3)");
   if (r == s) {
     choice.reason += "; a tie, so the side whose tests see more entries per unknown (receivers " +
                      figure(test_margin(instance, SearchSide::kReceivers)) + ", senders " +

@@ -16,6 +16,8 @@ std::string figure(double value) {
 
 std::string SearchResult::brief_report() const {
   std::string report = std::string(to_string(status)) + ": " + message + "\n";
+  report += "  side " + std::string(to_string(side)) + " (" + std::to_string(variables.size()) + " dimensions)";
+  report += side_reason.empty() ? "\n" : ", chosen: " + side_reason + "\n";
   report += "  " + std::to_string(clusters.size()) + " cluster(s), " + std::to_string(nodes) + " nodes in " +
             figure(seconds) + " s on " + std::to_string(threads) + " thread(s)\n";
   report += "  eps " + figure(eps) + ", extent " + figure(extent) +
@@ -37,6 +39,7 @@ Result SearchResult::to_result(const Instance& instance) const {
   result.length_unit = instance.length_unit;
   result.time_unit = to_string(instance.time_unit);
   result.eps = eps;
+  result.box_variables = variables;
   for (const SearchCluster& cluster : clusters) result.solutions.push_back(cluster.representative);
   result.open = open;
   result.stats.nodes = nodes;

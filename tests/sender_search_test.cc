@@ -1,0 +1,329 @@
+// The sender side of the search and TOA data: the ring test against brute force and its
+// certificate, soundness for TDOA (m = 3) and TOA, agreement of the two sides, the automatic
+// choice of side, determinism.
+#include "search/ring_test.h"
+
+#include <tdoa/configuration.h>
+#include <tdoa/search.h>
+#include <tdoa/simulate.h>
+#include <tdoa/verify.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace tdoa {
+namespace {
+
+using search::PointBox;
+using search::Ring;
+using search::RingProblem;
+using search::RingTester;
+using search::Verdict;
+
+PointBox box_around(double x, double y, double half, double w_lo = 0, double w_hi = 0) {
+  return {x - half, x + half, y - half, y + half, w_lo, w_hi};
+}
+
+// Brute force on a fine grid: a position whose distance to each ring's box centre lies in the
+// ring's range (so it explains the rings for the centres themselves).
+bool brute_force_feasible(const std::vector<Ring>& rings, const std::vector<PointBox>& boxes,
+                          const RingProblem& problem) {
+  const int steps = 600;
+  for (int a = 0; a <= steps; ++a) {
+    for (int b = 0; b <= steps; ++b) {
+      const double x = problem.bound * (2.0 * a / steps - 1), y = problem.bound * (2.0 * b / steps - 1);
+      bool fits = true;
+      for (const Ring& ring : rings) {
+        const PointBox& p = boxes[static_cast<std::size_t>(ring.point)];
+        const double d = std::hypot(x - 0.5 * (p.x_lo + p.x_hi), y - 0.5 * (p.y_lo + p.y_hi));
+        const double lo = ring.extent ? 0 : ring.time - problem.eps - p.w_hi;
+        const double hi = ring.extent ? problem.extent : ring.time + problem.eps - p.w_lo;
+        fits = fits && d >= lo && d <= hi;
+      }
+      if (fits) return true;
+    }
+  }
+  return false;
+}
+
+TEST(RingTest, NeverPrunesWhatBruteForceExplainsAndCertifiesItsEmpties) {
+  std::mt19937 engine(11);
+  std::uniform_real_distribution<double> unit(-1, 1), share(0, 1);
+  RingProblem problem;
+  problem.eps = 0.02;
+  problem.extent = 2;
+  problem.bound = 3;
+  RingTester tester(problem);
+  int empty = 0, feasible = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    // Three or four centres, and distances from a point that explains them, disturbed so that
+    // some instances have no solution.
+    const double qx = unit(engine), qy = unit(engine);
+    std::vector<PointBox> boxes;
+    std::vector<Ring> rings;
+    const int count = 3 + trial % 2;
+    for (int k = 0; k < count; ++k) {
+      const double x = 1.5 * unit(engine), y = 1.5 * unit(engine), half = 0.02 * share(engine);
+      const double w = 0.1 * unit(engine);
+      boxes.push_back(box_around(x, y, half, w - 0.01, w + 0.01));
+      const double disturbance = trial % 3 == 0 ? 0.0 : 0.3 * unit(engine);
+      rings.push_back({k, std::hypot(qx - x, qy - y) + w + disturbance, false});
+    }
+    if (trial % 5 == 0) rings.push_back({0, 0.0, true});  // clipped to the extent around centre 1
+    double wx = std::nan(""), wy = wx;
+    const Verdict verdict = tester.test(rings, boxes, &wx, &wy);
+    if (verdict == Verdict::kEmpty) {
+      ++empty;
+      EXPECT_FALSE(brute_force_feasible(rings, boxes, problem)) << "trial " << trial;
+      EXPECT_TRUE(tester.certify_last_empty(rings, boxes)) << "trial " << trial;
+    } else if (verdict == Verdict::kFeasible) {
+      ++feasible;
+    }
+  }
+  EXPECT_GT(empty, 20);  // both verdicts occur: the comparison is not vacuous
+  EXPECT_GT(feasible, 20);
+}
+
+TEST(RingTest, DegenerateRings) {
+  RingProblem problem;
+  problem.eps = 0;
+  problem.extent = 10;
+  problem.bound = 10;
+  RingTester tester(problem);
+  double wx = std::nan(""), wy = wx;
+  // Two point centres 2 apart; circles of radius 1 touch in exactly one point: with eps 0 the
+  // test may not call that empty (it is feasible), and it must not crash.
+  const std::vector<PointBox> pair = {box_around(0, 0, 0), box_around(2, 0, 0)};
+  EXPECT_NE(tester.test({{0, 1.0, false}, {1, 1.0, false}}, pair, &wx, &wy), Verdict::kEmpty);
+  // Radii that cannot meet: 0.5 + 0.5 < 2.
+  wx = wy = std::nan("");
+  ASSERT_EQ(tester.test({{0, 0.5, false}, {1, 0.5, false}}, pair, &wx, &wy), Verdict::kEmpty);
+  EXPECT_TRUE(tester.certify_last_empty({{0, 0.5, false}, {1, 0.5, false}}, pair));
+  // A negative range (an emission after the arrival) is empty at once.
+  wx = wy = std::nan("");
+  ASSERT_EQ(tester.test({{0, -1.0, false}}, pair, &wx, &wy), Verdict::kEmpty);
+  EXPECT_TRUE(tester.certify_last_empty({{0, -1.0, false}}, pair));
+  // The witness is used and kept when it fits.
+  wx = 1, wy = 0;
+  EXPECT_EQ(tester.test({{0, 1.0, false}, {1, 1.0, false}}, pair, &wx, &wy), Verdict::kFeasible);
+  EXPECT_EQ(wx, 1);
+  // A circle entirely outside the extent ring around centre 1.
+  RingProblem clipped = problem;
+  clipped.extent = 1;
+  RingTester clipped_tester(clipped);
+  wx = wy = std::nan("");
+  ASSERT_EQ(clipped_tester.test({{1, 0.5, false}, {0, 0.0, true}}, {box_around(0, 0, 0), box_around(3, 0, 0)}, &wx, &wy),
+            Verdict::kEmpty);
+}
+
+bool encloses(const std::vector<Box>& boxes, const Eigen::VectorXd& x) {
+  for (const Box& box : boxes) {
+    if (((box.lower.array() - 1e-12) <= x.array()).all() && (x.array() <= (box.upper.array() + 1e-12)).all()) return true;
+  }
+  return false;
+}
+
+bool encloses(const SearchResult& result, const Eigen::VectorXd& x) {
+  return encloses(result.boxes, x) || encloses(result.open, x);
+}
+
+Simulation unit_disc(int n, int m, std::uint64_t seed, bool toa, double jitter = 0) {
+  SimulationOptions options;
+  options.receivers = n;
+  options.signals = m;
+  options.seed = seed;
+  options.toa = toa;
+  options.uniform_noise = jitter;
+  return simulate(options);
+}
+
+// TDOA with three signals and six to ten receivers: the sender side is 5-dimensional there, the
+// receiver side 9 to 17. The searches are stopped by a node limit (the sender side is slow on
+// these minimal and near-minimal cases, docs/SENDERS.md); the truth must lie in a solution box
+// or an open cell either way.
+TEST(SenderSearch, TdoaThreeSignalsAlwaysEnclosesTheTruth) {
+  for (int k = 0; k < 10; ++k) {
+    const int n = 6 + k % 5;
+    const bool jitter = k >= 5;
+    const Simulation s = unit_disc(n, 3, 300 + static_cast<std::uint64_t>(k), false, jitter ? 5e-4 : 0);
+    SearchOptions options;
+    options.eps = jitter ? 1e-3 : 1e-9;
+    options.width = 0.05;
+    options.max_nodes = 40000;
+    options.keep_boxes = true;
+    const SearchResult result = search_senders(s.instance, options);
+    EXPECT_EQ(result.side, SearchSide::kSenders);
+    EXPECT_EQ(result.variables.size(), 5u);
+    EXPECT_TRUE(encloses(result, search_variables_of(s.instance, SearchSide::kSenders, s.truth)))
+        << "n " << n << " seed " << 300 + k;
+  }
+}
+
+// n = 6, m = 3 is exactly determined (G2 = 0): finitely many solutions, at most 150. A coarse
+// search finishes; it encloses the truth, every cluster is listed, the status says AMBIGUOUS when
+// there are several, and distinct verified clusters (real solutions) never exceed the bound.
+TEST(SenderSearch, SixReceiversThreeSignalsListsEverySolution) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Simulation s = unit_disc(6, 3, seed, false);
+    SearchOptions options;
+    options.eps = 1e-9;
+    options.width = 0.3;
+    options.keep_boxes = true;
+    const SearchResult result = search_senders(s.instance, options);
+    ASSERT_NE(result.status, SearchStatus::kIncomplete) << "seed " << seed;
+    EXPECT_TRUE(encloses(result.boxes, search_variables_of(s.instance, SearchSide::kSenders, s.truth)));
+    EXPECT_EQ(result.degrees_of_freedom, 0);
+    ASSERT_GE(result.clusters.size(), 1u);
+    EXPECT_EQ(result.status, result.clusters.size() > 1 ? SearchStatus::kAmbiguous : SearchStatus::kUnique);
+    int verified = 0;
+    for (const SearchCluster& cluster : result.clusters) verified += cluster.representative.verified ? 1 : 0;
+    EXPECT_LE(verified, 150);
+    EXPECT_LE(result.clusters.size(), 150u * 1000u);
+  }
+}
+
+// TOA: n = 4..10 receivers, m = 3..6 signals, exact and jittered; both sides where cheap.
+TEST(SenderSearch, ToaAlwaysEnclosesTheTruth) {
+  const std::vector<std::pair<int, int>> sizes = {{4, 3}, {4, 6}, {5, 4}, {6, 3}, {7, 5}, {8, 4}, {10, 3}, {10, 6}};
+  int k = 0;
+  for (const auto& [n, m] : sizes) {
+    const bool jitter = k % 2 == 1;
+    const Simulation s = unit_disc(n, m, 500 + static_cast<std::uint64_t>(k++), true, jitter ? 5e-4 : 0);
+    SearchOptions options;
+    options.eps = jitter ? 1e-3 : 1e-9;
+    options.width = jitter ? 4e-3 : 1e-3;
+    options.keep_boxes = true;
+    options.max_nodes = 400000;
+    const SearchResult result = search_senders(s.instance, options);
+    EXPECT_NE(result.status, SearchStatus::kIncomplete) << "n " << n << " m " << m;
+    EXPECT_TRUE(encloses(result, search_variables_of(s.instance, SearchSide::kSenders, s.truth)))
+        << "n " << n << " m " << m;
+    if (!jitter && result.status == SearchStatus::kUnique) {
+      EXPECT_TRUE(result.clusters[0].representative.verified) << "n " << n << " m " << m;
+    }
+    // The TOA receiver side (rings per source) on the same data, where it is cheap (2n - 3 <= 9).
+    if (n > 6) continue;
+    const SearchResult receivers = search_receivers(s.instance, options);
+    EXPECT_TRUE(encloses(receivers, search_variables_of(s.instance, SearchSide::kReceivers, s.truth)))
+        << "n " << n << " m " << m;
+  }
+}
+
+// Whether a configuration's receivers (receiver gauge) lie in a receiver-side cluster's hull,
+// widened by the width.
+bool in_receiver_cluster(const SearchResult& receivers, const Instance& instance, const Configuration& configuration) {
+  const Eigen::VectorXd x = search_variables_of(instance, SearchSide::kReceivers, configuration);
+  for (const SearchCluster& cluster : receivers.clusters) {
+    if (((cluster.hull.lower.array() - receivers.width) <= x.array()).all() &&
+        (x.array() <= (cluster.hull.upper.array() + receivers.width)).all()) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Both sides on instances both can solve (TOA, n = 4, 5 with m = 5..8): the receivers found from
+// the sender side lie in the receiver side's clusters within the width, and the other way round.
+TEST(SenderSearch, BothSidesAgreeOnToa) {
+  int k = 0;
+  for (int n : {4, 5}) {
+    for (int m : {5, 6, 7, 8}) {
+      if ((n == 5 && m > 6) || (n == 4 && m == 8)) continue;  // the sender side's 11..13 dimensions: slow
+      const Simulation s = unit_disc(n, m, 700 + static_cast<std::uint64_t>(k++), true);
+      SearchOptions options;
+      options.eps = 1e-9;
+      options.width = 2e-3;
+      options.max_nodes = 2000000;
+      const SearchResult senders = search_senders(s.instance, options);
+      const SearchResult receivers = search_receivers(s.instance, options);
+      ASSERT_NE(senders.status, SearchStatus::kIncomplete) << "n " << n << " m " << m;
+      ASSERT_NE(receivers.status, SearchStatus::kIncomplete) << "n " << n << " m " << m;
+      EXPECT_EQ(senders.clusters.size(), receivers.clusters.size()) << "n " << n << " m " << m;
+      for (const SearchCluster& cluster : senders.clusters) {
+        EXPECT_TRUE(in_receiver_cluster(receivers, s.instance, cluster.representative.configuration))
+            << "n " << n << " m " << m;
+      }
+      for (const SearchCluster& cluster : receivers.clusters) {
+        const Eigen::VectorXd x = search_variables_of(s.instance, SearchSide::kSenders, cluster.representative.configuration);
+        bool inside = false;
+        for (const SearchCluster& other : senders.clusters) {
+          inside = inside || (((other.hull.lower.array() - senders.width) <= x.array()).all() &&
+                              (x.array() <= (other.hull.upper.array() + senders.width)).all());
+        }
+        EXPECT_TRUE(inside) << "n " << n << " m " << m;
+      }
+    }
+  }
+}
+
+TEST(SenderSearch, ChoosesTheSideWithFewerDimensionsAndSaysWhy) {
+  const SideChoice six_three = choose_side(unit_disc(6, 3, 1, false).instance);
+  EXPECT_EQ(six_three.side, SearchSide::kSenders);  // 5 against 9
+  EXPECT_NE(six_three.reason.find("receivers would search 9"), std::string::npos) << six_three.reason;
+  EXPECT_EQ(choose_side(unit_disc(4, 10, 1, false).instance).side, SearchSide::kReceivers);
+  EXPECT_EQ(choose_side(unit_disc(6, 4, 1, true).instance).side, SearchSide::kSenders);  // TOA: 5 against 9
+  // n = 4, m = 3 (TDOA): 5 dimensions each, and each side's tests see one entry more than their
+  // point's unknowns: a tie, kept by the receiver side. Missing entries decide it: two signals
+  // heard by 3 receivers leave the receiver side's bands without a constraint (1/3 per signal
+  // on average), while receivers still hear 2 signals or more (1/2 on average).
+  Instance tie = unit_disc(4, 3, 1, false).instance;
+  EXPECT_EQ(choose_side(tie).side, SearchSide::kReceivers);
+  EXPECT_NE(choose_side(tie).reason.find("tie"), std::string::npos);
+  tie.times(3, 0) = tie.times(3, 1) = std::nan("");
+  EXPECT_EQ(choose_side(tie).side, SearchSide::kSenders);
+  EXPECT_NE(choose_side(tie).reason.find("2 entries missing"), std::string::npos) << choose_side(tie).reason;
+  SearchOptions options;
+  options.eps = 1e-9;
+  options.width = 0.3;
+  const SearchResult result = certified_search(unit_disc(6, 3, 1, false).instance, options);
+  EXPECT_EQ(result.side, SearchSide::kSenders);
+  EXPECT_FALSE(result.side_reason.empty());
+  EXPECT_NE(result.brief_report().find("side senders"), std::string::npos);
+}
+
+TEST(SenderSearch, SameResultForEveryThreadCountAndStrategyAgreement) {
+  const Simulation s = unit_disc(6, 4, 9, true);
+  SearchOptions options;
+  options.eps = 1e-9;
+  options.width = 1e-3;
+  options.keep_boxes = true;
+  options.threads = 1;
+  const SearchResult one = search_senders(s.instance, options);
+  options.threads = 2;
+  const SearchResult two = search_senders(s.instance, options);
+  ASSERT_EQ(one.boxes.size(), two.boxes.size());
+  EXPECT_EQ(one.nodes, two.nodes);
+  for (std::size_t k = 0; k < one.boxes.size(); ++k) {
+    EXPECT_EQ(one.boxes[k].lower, two.boxes[k].lower);
+    EXPECT_EQ(one.boxes[k].upper, two.boxes[k].upper);
+  }
+  options.strategy = SearchStrategy::kPaper;
+  const SearchResult paper = search_senders(s.instance, options);
+  EXPECT_EQ(paper.status, one.status);
+  EXPECT_EQ(paper.clusters.size(), one.clusters.size());
+}
+
+TEST(SenderSearch, UnexplainableDataAreInfeasible) {
+  Simulation s = unit_disc(6, 4, 4, true);
+  s.instance.times(2, 1) += 0.5;  // one time of flight off by half the disc
+  SearchOptions options;
+  options.eps = 1e-3;
+  options.width = 4e-3;
+  const SearchResult result = search_senders(s.instance, options);
+  EXPECT_EQ(result.status, SearchStatus::kInfeasible) << result.message;
+  EXPECT_EQ(search_receivers(s.instance, options).status, SearchStatus::kInfeasible);
+}
+
+TEST(SenderSearch, ValidatesOptions) {
+  const Simulation s = unit_disc(6, 2, 1, false);
+  SearchOptions options;
+  options.eps = 1e-9;
+  options.side = SearchSide::kSenders;
+  EXPECT_NE(options.validate(s.instance).find("at least 3 signals"), std::string::npos);
+  EXPECT_THROW(search_senders(s.instance, options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tdoa
