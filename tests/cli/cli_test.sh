@@ -111,6 +111,16 @@ expect 0 '"solutions": \[\]' -- cat "$work/none.json"
 expect 2 "works in the plane" -- "$tdoa" solve "$data/room.csv" -q
 expect 2 "eps takes a number" -- "$tdoa" solve "$data/unit-disc.csv" --eps fast -q
 
+# The sender side: TOA with 8 receivers and 4 signals; auto picks the senders and says why.
+expect 0 "chosen: senders: receivers would search 13 dimensions" -- "$tdoa" solve "$data/toa-few-signals.csv" -q -o "$work/toa.json"
+expect 0 '"box_variables"' -- cat "$work/toa.json"
+expect 0 "^PASS" -- "$tdoa" verify "$data/toa-few-signals.csv" "$work/toa.json"
+expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/toa.json" "$data/toa-few-signals.truth.json" --max-error 1e-6
+expect 0 "^UNIQUE: one cluster" -- "$tdoa" solve "$data/toa-few-signals.csv" --side receivers -q
+expect 2 "side: .* not in" -- "$tdoa" solve "$data/toa-few-signals.csv" --side both -q
+expect 0 "wrote" -- "$tdoa" simulate -m 2 -o "$work/two"
+expect 2 "the sender side needs at least 3 signals" -- "$tdoa" solve "$work/two.csv" --side senders -q
+
 # Far field (Kuang et al.): the bundled example, its failure modes, and bad input.
 ff=$(dirname "$bad")/farfield
 expect 0 "^status SOLVED: solved; refined by Levenberg-Marquardt" -- "$tdoa" farfield "$data/far-field.csv" -o "$work/ff.json"
