@@ -3,43 +3,12 @@
 // unit of the search that includes CGAL; it is compiled with -frounding-math.
 #include "search/band_kernel.h"
 #include "search/band_test.h"
-
-#include <CGAL/Interval_nt.h>
+#include "search/interval.h"
 
 #include <vector>
 
 namespace tdoa::search {
 namespace {
-
-using Interval = CGAL::Interval_nt<false>;  // needs the rounding mode set: Protect_FPU_rounding
-
-struct IntervalOps {
-  using NT = Interval;
-  static bool certainly_less(const Interval& a, const Interval& b) { return a.sup() < b.inf(); }
-  static bool possibly_less_equal(const Interval& a, const Interval& b) { return a.inf() <= b.sup(); }
-  static double lower(const Interval& a) { return a.inf(); }
-  static double upper(const Interval& a) { return a.sup(); }
-  static Interval sqrt(const Interval& a) { return CGAL::sqrt(a); }
-  static Interval from(double a) { return Interval(a); }
-  static Interval max(const Interval& a, const Interval& b) {
-    return Interval(std::max(a.inf(), b.inf()), std::max(a.sup(), b.sup()));
-  }
-  static Interval min(const Interval& a, const Interval& b) {
-    return Interval(std::min(a.inf(), b.inf()), std::min(a.sup(), b.sup()));
-  }
-};
-
-// Length units per time unit, enclosed: the unit conversions (1e-3, 1/rate) are not doubles.
-Interval speed_per_unit(const BandProblem& problem) {
-  const Interval speed(problem.speed);
-  switch (problem.time_unit) {
-    case TimeUnit::kSeconds: return speed;
-    case TimeUnit::kMilliseconds: return speed / Interval(1000);
-    case TimeUnit::kMicroseconds: return speed / Interval(1000000);
-    case TimeUnit::kSamples: return speed / Interval(problem.sample_rate);
-  }
-  return speed;
-}
 
 Interval radius_interval(double x_lo, double x_hi, double y_lo, double y_hi, double cx, double cy) {
   const double dx = std::max((Interval(x_hi) - cx).sup(), (Interval(cx) - x_lo).sup());

@@ -25,4 +25,16 @@ bool quad_outside_ring(double x_lo, double x_hi, double y_lo, double y_hi, const
   return Ops::certainly_less(fx * fx + fy * fy, NT(lo) * lo);
 }
 
+// The nearest and farthest distances between two boxes (offsets ignored).
+template <class Ops, class NT>
+void box_distances(const PointBox& a, const PointBox& b, NT* nearest, NT* farthest) {
+  const NT zero = Ops::from(0);
+  const NT gx = Ops::max(Ops::max(NT(a.x_lo) - b.x_hi, NT(b.x_lo) - a.x_hi), zero);
+  const NT gy = Ops::max(Ops::max(NT(a.y_lo) - b.y_hi, NT(b.y_lo) - a.y_hi), zero);
+  const NT fx = Ops::max(NT(a.x_hi) - b.x_lo, NT(b.x_hi) - a.x_lo);
+  const NT fy = Ops::max(NT(a.y_hi) - b.y_lo, NT(b.y_hi) - a.y_lo);
+  *nearest = Ops::sqrt(gx * gx + gy * gy);
+  *farthest = Ops::sqrt(fx * fx + fy * fy);
+}
+
 }  // namespace tdoa::search::kernel

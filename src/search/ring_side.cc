@@ -9,13 +9,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 
 namespace tdoa::search {
 namespace {
 
 class RingSide;
-
 
 class RingCellTest : public CellTest {
  public:
@@ -142,7 +140,8 @@ class RingSide : public Side {
     const std::size_t base = static_cast<std::size_t>(gauge_dims());
     PointBox& anchor = boxes->back();
     anchor.x_lo = lo[base], anchor.x_hi = hi[base], anchor.y_lo = lo[base + 1], anchor.y_hi = hi[base + 1];
-    bound_offsets(problem_, anchor, anchor_times_, rigorous, boxes);
+    if (rigorous) certified_offsets(problem_, anchor, anchor_times_, boxes);
+    else bound_offsets(problem_, anchor, anchor_times_, boxes);
     for (std::size_t k = 0; k < searched_offsets_.size(); ++k) {
       PointBox& b = (*boxes)[static_cast<std::size_t>(searched_offsets_[k])];
       b.w_lo = lo[base + 2 + k], b.w_hi = hi[base + 2 + k];

@@ -77,4 +77,17 @@ Verdict RingTester::test(const std::vector<Ring>& rings, const std::vector<Point
   return Verdict::kEmpty;
 }
 
+void bound_offsets(const RingProblem& problem, const PointBox& anchor, const std::vector<double>& anchor_times,
+                   std::vector<PointBox>* boxes) {
+  const double c = problem.speed_per_unit, tau = c * problem.eps;
+  for (std::size_t j = 0; j < anchor_times.size(); ++j) {
+    if (!std::isfinite(anchor_times[j])) continue;
+    PointBox& b = (*boxes)[j];
+    double nearest, farthest;
+    kernel::box_distances<kernel::DoubleOps, double>(anchor, b, &nearest, &farthest);
+    b.w_lo = c * anchor_times[j] - tau - farthest;
+    b.w_hi = c * anchor_times[j] + tau - nearest;
+  }
+}
+
 }  // namespace tdoa::search

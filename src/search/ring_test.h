@@ -27,15 +27,10 @@ struct Ring {
   bool extent = false;
 };
 
-// What the test needs of the instance, fixed for a whole search.
-struct RingProblem {
-  double speed = 1;
-  TimeUnit time_unit = TimeUnit::kSeconds;
-  double sample_rate = 0;
-  double eps = 0;            // time units
-  double extent = 1;         // the radius of extent rings
-  double bound = 1;          // the free point lies in [-bound, bound]^2
-  double speed_per_unit = 1;
+// What the test needs of the instance, fixed for a whole search: the band test's (extent is the
+// radius of extent rings), and the square the free point lies in.
+struct RingProblem : BandProblem {
+  double bound = 1;  // the free point lies in [-bound, bound]^2
 };
 
 // Scratch space and the last proof of emptiness; one per thread.
@@ -67,9 +62,11 @@ bool certainly_apart(const PointBox& a, const PointBox& b, double distance);
 // For TDOA senders whose emission times are bounded through an anchor receiver A that heard
 // them: w_j = c t_aj - |A - S_j| within c eps, so w_j lies in [c t_aj - c eps - far, c t_aj + c eps
 // - near] with near and far the distances between A's box and S_j's. Sets the offsets of
-// boxes[j] for every j with a finite anchor_times[j]; with `rigorous`, enclosed by interval
-// arithmetic (for certificates), else in double precision.
+// boxes[j] for every j with a finite anchor_times[j], in double precision for the fast test...
 void bound_offsets(const RingProblem& problem, const PointBox& anchor, const std::vector<double>& anchor_times,
-                   bool rigorous, std::vector<PointBox>* boxes);
+                   std::vector<PointBox>* boxes);
+// ... and enclosed by interval arithmetic, rounded outwards, for certificates.
+void certified_offsets(const RingProblem& problem, const PointBox& anchor, const std::vector<double>& anchor_times,
+                       std::vector<PointBox>* boxes);
 
 }  // namespace tdoa::search

@@ -1,20 +1,14 @@
 #include "search/search_side.h"
 
+#include <tdoa/search.h>
+
 namespace tdoa::search {
 
 Eigen::VectorXd gauge_coordinates(const Eigen::MatrixXd& points) {
   Configuration alone;
   alone.receivers = points;
   alone.sources = Eigen::MatrixXd::Zero(points.rows(), 0);
-  const Eigen::MatrixXd gauge = to_gauge_frame(alone).receivers;
-  const int k = static_cast<int>(points.cols());
-  Eigen::VectorXd x(std::max(0, 2 * k - 3));
-  if (k >= 2) x(0) = gauge(0, 1);
-  for (int i = 2; i < k; ++i) {
-    x(2 * i - 3) = gauge(0, i);
-    x(2 * i - 2) = gauge(1, i);
-  }
-  return x;
+  return search_coordinates(to_gauge_frame(alone).receivers);
 }
 
 Eigen::MatrixXd points_at(const Eigen::VectorXd& x, int k) {
