@@ -23,6 +23,7 @@ using search::BandTester;
 using search::ReceiverBox;
 using search::SignalData;
 using search::Verdict;
+using testing::encloses;
 
 bool verified_explains(const Instance& instance, const Configuration& configuration, double eps) {
   return verify_configuration(instance, configuration, eps).pass;
@@ -147,22 +148,9 @@ Eigen::VectorXd truth_coordinates(const Configuration& truth) {
   return search_coordinates(to_gauge_frame(truth).receivers);
 }
 
-bool encloses(const std::vector<Box>& boxes, const Eigen::VectorXd& x) {
-  for (const Box& box : boxes) {
-    if (((box.lower.array() - 1e-12) <= x.array()).all() && (x.array() <= (box.upper.array() + 1e-12)).all()) return true;
-  }
-  return false;
-}
-
 int env_int(const char* name, int fallback) {
   const char* value = std::getenv(name);
   return value ? std::atoi(value) : fallback;
-}
-
-// What a search leaves (solution boxes, and for a stopped search the open cells) must hold the
-// truth. A stopped search is a fair check too: its open cells are part of its claim.
-bool encloses(const SearchResult& result, const Eigen::VectorXd& x) {
-  return encloses(result.boxes, x) || encloses(result.open, x);
 }
 
 // Soundness: the true configuration lies in a reported box, exact and jittered, n = 4 and 5.

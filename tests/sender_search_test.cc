@@ -2,6 +2,7 @@
 // certificate, soundness for TDOA (m = 3) and TOA, agreement of the two sides, the automatic
 // choice of side, determinism.
 #include "search/ring_test.h"
+#include "test_support.h"
 
 #include <tdoa/configuration.h>
 #include <tdoa/search.h>
@@ -21,6 +22,7 @@ using search::Ring;
 using search::RingProblem;
 using search::RingTester;
 using search::Verdict;
+using testing::encloses;
 
 PointBox box_around(double x, double y, double half, double w_lo = 0, double w_hi = 0) {
   return {x - half, x + half, y - half, y + half, w_lo, w_hi};
@@ -116,17 +118,6 @@ TEST(RingTest, DegenerateRings) {
   wx = wy = std::nan("");
   ASSERT_EQ(clipped_tester.test({{1, 0.5, false}, {0, 0.0, true}}, {box_around(0, 0, 0), box_around(3, 0, 0)}, &wx, &wy),
             Verdict::kEmpty);
-}
-
-bool encloses(const std::vector<Box>& boxes, const Eigen::VectorXd& x) {
-  for (const Box& box : boxes) {
-    if (((box.lower.array() - 1e-12) <= x.array()).all() && (x.array() <= (box.upper.array() + 1e-12)).all()) return true;
-  }
-  return false;
-}
-
-bool encloses(const SearchResult& result, const Eigen::VectorXd& x) {
-  return encloses(result.boxes, x) || encloses(result.open, x);
 }
 
 Simulation unit_disc(int n, int m, std::uint64_t seed, bool toa, double jitter = 0) {

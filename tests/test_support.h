@@ -2,6 +2,8 @@
 #pragma once
 
 #include <tdoa/errors.h>
+#include <tdoa/result.h>
+#include <tdoa/search.h>
 
 #include <Eigen/Core>
 
@@ -50,6 +52,21 @@ inline Eigen::MatrixXd random_matrix(int rows, int cols, unsigned seed) {
 inline std::string slurp(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Whether x lies in one of the boxes (to rounding).
+inline bool encloses(const std::vector<Box>& boxes, const Eigen::VectorXd& x) {
+  for (const Box& box : boxes) {
+    if (((box.lower.array() - 1e-12) <= x.array()).all() && (x.array() <= (box.upper.array() + 1e-12)).all()) return true;
+  }
+  return false;
+}
+
+// What a search leaves (solution boxes, and for a stopped search the open cells) must hold the
+// truth. A stopped search is a fair check too: its open cells are part of its claim. Needs
+// keep_boxes.
+inline bool encloses(const SearchResult& result, const Eigen::VectorXd& x) {
+  return encloses(result.boxes, x) || encloses(result.open, x);
 }
 
 }  // namespace tdoa::testing
