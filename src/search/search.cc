@@ -56,6 +56,13 @@ double default_extent(const Instance& instance) {
   return largest > 0 ? 4 * largest : 1.0;
 }
 
+// The side that searches `side` (not kAuto): TDOA receivers by bands, everything else by rings.
+std::unique_ptr<search::Side> make_side(const Instance& instance, SearchSide side, double eps, double extent) {
+  if (side == SearchSide::kSenders) return search::make_ring_sender_side(instance, eps, extent);
+  if (instance.mode == Mode::kToa) return search::make_ring_receiver_side(instance, eps, extent);
+  return search::make_band_receiver_side(instance, eps, extent);
+}
+
 // Clusters, largest first, each with a representative refined from its most central box.
 std::vector<SearchCluster> make_clusters(const Instance& instance, const search::Side& side,
                                          const std::vector<Box>& leaves, const SearchResult& result,
@@ -129,10 +136,7 @@ SearchResult run_search(const Instance& instance, const SearchOptions& options) 
   result.degrees_of_freedom = degrees_of_freedom(instance);
   result.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 
-  std::unique_ptr<search::Side> side;
-  if (result.side == SearchSide::kSenders) side = search::make_ring_sender_side(instance, result.eps, result.extent);
-  else if (instance.mode == Mode::kToa) side = search::make_ring_receiver_side(instance, result.eps, result.extent);
-  else side = search::make_band_receiver_side(instance, result.eps, result.extent);
+  const std::unique_ptr<search::Side> side = make_side(instance, result.side, result.eps, result.extent);
   result.variables = side->variables();
 
   search::Exploration exploration = search::explore(
@@ -209,11 +213,7 @@ Eigen::VectorXd search_coordinates(const Eigen::MatrixXd& receivers) {
 }
 
 Eigen::VectorXd search_variables_of(const Instance& instance, SearchSide side, const Configuration& configuration) {
-  std::unique_ptr<search::Side> model;
-  if (side == SearchSide::kSenders) model = search::make_ring_sender_side(instance, 0, 1);
-  else if (instance.mode == Mode::kToa) model = search::make_ring_receiver_side(instance, 0, 1);
-  else model = search::make_band_receiver_side(instance, 0, 1);
-  return model->coordinates(configuration);
+  return make_side(instance, side, 0, 1)->coordinates(configuration);  // coordinates need no eps or extent
 }
 
 const char* to_string(SearchStatus status) {
