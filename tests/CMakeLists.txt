@@ -23,7 +23,12 @@ add_executable(tdoa_tests
 target_include_directories(tdoa_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tdoa_tests PRIVATE tdoa::tdoa GTest::gtest_main tdoa_warnings)
 target_compile_definitions(tdoa_tests PRIVATE TDOA_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-gtest_discover_tests(tdoa_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# The soundness sweep gives each search a wall-clock budget and asserts that most finish: it runs
+# alone, so that tests beside it (under -j2, and slower still when sanitized) cannot eat its budget.
+set(timed_tests "ReceiverSearch.AlwaysEnclosesTheTruth")
+gtest_discover_tests(tdoa_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${timed_tests}" PROPERTIES LABELS unit)
+gtest_discover_tests(tdoa_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${timed_tests}"
+                     PROPERTIES LABELS unit RUN_SERIAL TRUE)
 
 if(TDOA_BUILD_APPS)
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:tdoa_cli>
