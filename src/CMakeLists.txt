@@ -18,6 +18,7 @@ add_library(tdoa
   search/search_side.cc
   search/band_test.cc
   search/band_certificate.cc
+  search/band_contractor.cc
   search/band_receiver_side.cc
   search/ring_test.cc
   search/ring_certificate.cc
@@ -54,7 +55,7 @@ add_library(tdoa
   minimal/minimal_cases.cc
 )
 # Interval arithmetic switches the rounding mode: the compiler must not fold across it.
-set_source_files_properties(search/band_certificate.cc search/ring_certificate.cc PROPERTIES COMPILE_OPTIONS "-frounding-math")
+set_source_files_properties(search/band_certificate.cc search/band_contractor.cc search/ring_certificate.cc PROPERTIES COMPILE_OPTIONS "-frounding-math")
 add_library(tdoa::tdoa ALIAS tdoa)
 
 target_include_directories(tdoa

@@ -1,5 +1,6 @@
 // The receiver search: the band test against brute force, soundness (the truth is always
 // enclosed), statuses, and determinism across strategies and thread counts.
+#include "search/band_contractor.h"
 #include "search/band_test.h"
 #include "test_support.h"
 
@@ -177,6 +178,132 @@ TEST(ReceiverSearch, AlwaysEnclosesTheTruth) {
     EXPECT_TRUE(encloses(result, truth_coordinates(s.truth))) << "instance " << k << " seed " << options.seed;
   }
   EXPECT_GE(finished, count / 2);  // most searches finish; the check must not be vacuous
+}
+
+// The receiver boxes of a cell in gauge coordinates (receiver 1 at the origin, 2 on the x-axis).
+std::vector<ReceiverBox> cell_boxes(const std::vector<double>& lo, const std::vector<double>& hi, int n) {
+  std::vector<ReceiverBox> boxes(static_cast<std::size_t>(n));
+  for (int i = 1; i < n; ++i) {
+    ReceiverBox& b = boxes[static_cast<std::size_t>(i)];
+    const std::size_t x = i == 1 ? 0 : static_cast<std::size_t>(2 * i - 3);
+    b.x_lo = lo[x], b.x_hi = hi[x];
+    if (i >= 2) b.y_lo = lo[x + 1], b.y_hi = hi[x + 1];
+    b.cx = 0.5 * (b.x_lo + b.x_hi), b.cy = 0.5 * (b.y_lo + b.y_hi);
+    b.radius = search::certified_radius(b.x_lo, b.x_hi, b.y_lo, b.y_hi, b.cx, b.cy);
+  }
+  return boxes;
+}
+
+struct NarrowingCase {
+  BandProblem problem;
+  std::vector<SignalData> signals;
+  Eigen::VectorXd truth;
+};
+
+NarrowingCase narrowing_case(std::uint64_t seed, double noise) {
+  SimulationOptions options;
+  options.signals = 20;
+  options.seed = seed;
+  options.uniform_noise = noise;
+  const Simulation s = simulate(options);
+  NarrowingCase c;
+  c.problem.eps = noise > 0 ? 2 * noise : 1e-9;
+  c.problem.extent = 2;
+  for (int j = 0; j < s.instance.num_signals(); ++j) {
+    std::vector<double> times;
+    for (int i = 0; i < s.instance.num_receivers(); ++i) times.push_back(s.instance.times(i, j));
+    c.signals.push_back(signal_of(times));
+  }
+  c.truth = truth_coordinates(s.truth);
+  return c;
+}
+
+// Narrows the cell: source regions by the cones, then interval Newton steps while they gain.
+search::Narrowing narrow(const NarrowingCase& c, std::vector<double>* lo, std::vector<double>* hi) {
+  BandTester tester(c.problem);
+  std::vector<search::PlaneBox> regions(c.signals.size());
+  const std::vector<ReceiverBox> boxes = cell_boxes(*lo, *hi, 4);
+  for (std::size_t j = 0; j < c.signals.size(); ++j) {
+    const search::RegionVerdict verdict = tester.source_region(c.signals[j], boxes, &regions[j]);
+    if (verdict == search::RegionVerdict::kEmpty) return search::Narrowing::kEmpty;
+    if (verdict == search::RegionVerdict::kTooWide) regions[j].x_lo = std::nan("");
+  }
+  search::Narrowing outcome = search::Narrowing::kSame;
+  for (int round = 0; round < 8; ++round) {
+    const search::Narrowing step = search::narrow_cell(c.problem, c.signals, 4, lo, hi, &regions);
+    if (step == search::Narrowing::kEmpty) return step;
+    if (step == search::Narrowing::kSame) break;
+    outcome = step;
+  }
+  return outcome;
+}
+
+// The interval Newton narrowing never loses the truth, on cells of many sizes placed anywhere
+// around it, exact and jittered; on exact data it shrinks small cells to (nearly) a point, and a
+// cell near the truth but not holding it is emptied.
+TEST(Narrowing, KeepsTheTruthAndShrinksCellsAroundIt) {
+  std::mt19937_64 random(17);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  int checked = 0;
+  for (const double noise : {0.0, 5e-4}) {
+    for (const std::uint64_t seed : {20000u, 20002u, 20003u}) {
+      const NarrowingCase c = narrowing_case(seed, noise);
+      for (const double radius : {3e-2, 1e-2, 3e-3, 1e-3, 1e-4}) {
+        for (int trial = 0; trial < 4; ++trial) {
+          std::vector<double> lo(5), hi(5);
+          for (std::size_t k = 0; k < 5; ++k) {
+            const double centre = c.truth(static_cast<Eigen::Index>(k)) + 0.9 * radius * unit(random);
+            lo[k] = centre - radius, hi[k] = centre + radius;
+          }
+          const search::Narrowing outcome = narrow(c, &lo, &hi);
+          ASSERT_NE(outcome, search::Narrowing::kEmpty) << "seed " << seed << " radius " << radius;
+          for (std::size_t k = 0; k < 5; ++k) {
+            EXPECT_LE(lo[k], c.truth(static_cast<Eigen::Index>(k))) << "seed " << seed << " radius " << radius;
+            EXPECT_GE(hi[k], c.truth(static_cast<Eigen::Index>(k))) << "seed " << seed << " radius " << radius;
+          }
+          // Newton's basin depends on the conditioning: seed 20002 has three receivers close to one
+          // line, so it converges only from smaller cells.
+          if (noise == 0 && (radius <= 1e-4 || (radius <= 1e-3 && seed != 20002))) {
+            for (std::size_t k = 0; k < 5; ++k) EXPECT_LT(hi[k] - lo[k], 1e-6) << "seed " << seed << " radius " << radius;
+          }
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 120);
+
+  // Exact data: a cell of radius 1e-4 whose nearest point is 2e-4 from the truth is empty.
+  const NarrowingCase c = narrowing_case(20000, 0);
+  std::vector<double> lo(5), hi(5);
+  for (std::size_t k = 0; k < 5; ++k) {
+    lo[k] = c.truth(static_cast<Eigen::Index>(k)) - 1e-4, hi[k] = c.truth(static_cast<Eigen::Index>(k)) + 1e-4;
+  }
+  lo[2] += 3e-4, hi[2] += 3e-4;
+  EXPECT_EQ(narrow(c, &lo, &hi), search::Narrowing::kEmpty);
+}
+
+// With narrowing, exact data are certified at a width far below the cell sizes bisection alone
+// can reach within the same node budget.
+TEST(ReceiverSearch, NarrowingCertifiesFineWidthsInFewNodes) {
+  SimulationOptions options;
+  options.signals = 20;
+  options.seed = 20000;
+  const Simulation s = simulate(options);
+  SearchOptions search;
+  search.eps = 1e-9;
+  search.width = 1e-7;
+  search.extent = 2;
+  search.max_nodes = 60000;
+  search.keep_boxes = true;
+  const SearchResult narrowed = search_receivers(s.instance, search);
+  ASSERT_EQ(narrowed.status, SearchStatus::kUnique) << narrowed.brief_report();
+  EXPECT_TRUE(encloses(narrowed, truth_coordinates(s.truth)));
+  EXPECT_TRUE(narrowed.clusters[0].representative.verified);
+  EXPECT_LE((narrowed.clusters[0].hull.upper - narrowed.clusters[0].hull.lower).maxCoeff(), 2e-7);
+  search.narrow = false;
+  const SearchResult bisected = search_receivers(s.instance, search);
+  EXPECT_EQ(bisected.status, SearchStatus::kIncomplete) << bisected.brief_report();
 }
 
 TEST(ReceiverSearch, IllConditionedReceiversStillEnclosed) {

@@ -69,10 +69,10 @@ struct ProtocolArgs {
 int run_protocol(const ProtocolArgs& a) {
   std::ofstream csv(a.csv);
   csv << "noise,m,run,seed,strategy,status,nodes,max_open,seconds,enclosed,min_receiver_distance,clusters,verified\n";
-  // (noise, m, strategy) -> times; (noise, m) -> per-instance paper/default ratios
+  // (noise, m, strategy) -> times, nodes and per-instance paper/strategy time ratios
   std::map<std::tuple<std::string, int, std::string>, std::vector<double>> times, nodes;
   std::map<std::tuple<std::string, int, std::string>, int> incomplete, missed;
-  std::map<std::pair<std::string, int>, std::vector<double>> ratios;
+  std::map<std::tuple<std::string, int, std::string>, std::vector<double>> ratios;
   for (const std::string& noise : a.noises) {
     for (const int m : a.signals) {
       for (int run = 0; run < a.runs; ++run) {
@@ -91,6 +91,7 @@ int run_protocol(const ProtocolArgs& a) {
           options.max_seconds = a.max_seconds;
           options.threads = a.threads;
           options.strategy = strategy == "paper" ? tdoa::SearchStrategy::kPaper : tdoa::SearchStrategy::kDefault;
+          options.narrow = strategy != "bisect";  // "bisect": the default strategy without narrowing
           const SearchResult r = tdoa::search_receivers(s.instance, options);
           const bool enclosed = inside_any(r.boxes, truth) || inside_any(r.open, truth);
           int verified = 0;
@@ -105,18 +106,20 @@ int run_protocol(const ProtocolArgs& a) {
           missed[key] += enclosed ? 0 : 1;
           seconds_of[strategy] = r.seconds;
         }
-        if (seconds_of.count("paper") && seconds_of.count("default")) {
-          ratios[{noise, m}].push_back(seconds_of["paper"] / seconds_of["default"]);
+        for (const auto& [strategy, seconds] : seconds_of) {
+          if (strategy != "paper" && seconds_of.count("paper")) {
+            ratios[{noise, m, strategy}].push_back(seconds_of["paper"] / seconds);
+          }
         }
       }
       std::fprintf(stderr, "done: %s m=%d\n", noise.c_str(), m);
     }
   }
   std::printf("%-7s %4s %-8s %12s %12s %10s %9s %8s %12s\n", "noise", "m", "strategy", "median ms", "median nodes",
-              "max ms", "stopped", "missed", "paper/dflt");
+              "max ms", "stopped", "missed", "paper/this");
   for (const auto& [key, t] : times) {
     const auto& [noise, m, strategy] = key;
-    const double ratio = strategy == "default" && ratios.count({noise, m}) ? median(ratios[{noise, m}]) : std::nan("");
+    const double ratio = ratios.count(key) ? median(ratios[key]) : std::nan("");
     std::printf("%-7s %4d %-8s %12.3f %12.0f %10.1f %9d %8d %12.2f\n", noise.c_str(), m, strategy.c_str(),
                 1e3 * median(t), median(nodes[key]), 1e3 * *std::max_element(t.begin(), t.end()), incomplete[key],
                 missed[key], ratio);
@@ -132,20 +135,24 @@ int run_precision(int signals, std::uint64_t seed, int threads, const std::strin
   const tdoa::Simulation s = tdoa::simulate(sim);
   std::ofstream csv(path);
   csv << "strategy,depth,width,nodes,seconds,status\n";
-  std::printf("%-8s %6s %10s %10s %10s\n", "strategy", "depth", "width", "nodes", "seconds");
-  for (const std::string strategy : {"default", "paper"}) {
-    for (int depth = 3; depth <= 14; ++depth) {
+  std::printf("%-8s %6s %10s %10s %10s %s\n", "strategy", "depth", "width", "nodes", "seconds", "status");
+  // Deeper levels until a strategy first needs more than the limit (the rest would too).
+  for (const std::string strategy : {"default", "bisect", "paper"}) {
+    for (int depth = 3; depth <= 22; ++depth) {
       const double width = std::ldexp(1.0, -depth) * std::sqrt(2.0);  // the paper's 2^(1/2 - delta)
       SearchOptions options;
       options.eps = 1e-9;
       options.width = width;
       options.threads = threads;
-      options.max_seconds = 60;
+      options.max_seconds = 20;
       options.strategy = strategy == "paper" ? tdoa::SearchStrategy::kPaper : tdoa::SearchStrategy::kDefault;
+      options.narrow = strategy == "default";
       const SearchResult r = tdoa::search_receivers(s.instance, options);
       csv << strategy << ',' << depth << ',' << width << ',' << r.nodes << ',' << r.seconds << ','
           << tdoa::to_string(r.status) << '\n';
-      std::printf("%-8s %6d %10.3g %10lld %10.4f\n", strategy.c_str(), depth, width, static_cast<long long>(r.nodes), r.seconds);
+      std::printf("%-8s %6d %10.3g %10lld %10.4f %s\n", strategy.c_str(), depth, width, static_cast<long long>(r.nodes),
+                  r.seconds, tdoa::to_string(r.status));
+      if (r.status == tdoa::SearchStatus::kIncomplete) break;
     }
   }
   std::printf("wrote %s\n", path.c_str());
@@ -229,7 +236,7 @@ int main(int argc, char** argv) {
   protocol->add_option("--runs", p.runs, "Instances per m")->capture_default_str();
   protocol->add_option("--m", p.signals, "Numbers of signals")->delimiter(',');
   protocol->add_option("--noise", p.noises, "exact and/or jitter")->delimiter(',');
-  protocol->add_option("--strategies", p.strategies, "default and/or paper")->delimiter(',');
+  protocol->add_option("--strategies", p.strategies, "default, bisect (default without narrowing) and/or paper")->delimiter(',');
   protocol->add_option("--max-seconds", p.max_seconds, "Limit per search")->capture_default_str();
   protocol->add_option("--threads", p.threads, "Threads (0: all)");
   protocol->add_option("--csv", p.csv, "CSV output")->capture_default_str();

@@ -29,6 +29,7 @@ struct SolveArguments {
   double extent = 0, width = 0;
   int threads = 0;
   std::string strategy = "default";
+  bool no_narrow = false;
   std::string side = "auto";
   bool toa = false;
   std::string out;
@@ -105,6 +106,8 @@ Run add_solve_command(CLI::App& app) {
                       "receivers (search receiver coordinates), senders (sender coordinates and emission "
                       "times), or auto (fewer search dimensions; printed with the reason)")
       ->check(CLI::IsMember({"auto", "receivers", "senders"}))->capture_default_str();
+  command->add_flag("--no-narrow", a->no_narrow,
+                   "Default strategy: bisection only, without narrowing cells by interval Newton steps");
   command->add_flag("--toa", a->toa, "Known emission times: the times are times of flight (as '# mode: toa')");
   command->add_option("-o,--out", a->out, "Write the result (JSON) here");
   command->add_flag("--boxes", a->boxes, "Include every solution box in the result file");
@@ -130,6 +133,7 @@ Run add_solve_command(CLI::App& app) {
     if (a->width > 0) options.width = a->width;
     options.threads = a->threads;
     options.strategy = a->strategy == "paper" ? SearchStrategy::kPaper : SearchStrategy::kDefault;
+    options.narrow = !a->no_narrow;
     options.max_seconds = a->max_seconds;
     options.max_nodes = a->max_nodes;
     options.max_memory = static_cast<std::int64_t>(a->max_memory_mb * 1024 * 1024);

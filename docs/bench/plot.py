@@ -58,8 +58,9 @@ def main(folder):
     except FileNotFoundError:
         return
     fig, ax = plt.subplots(figsize=(6, 4))
-    for strategy in ("default", "paper"):
-        pts = [(int(r["depth"]), float(r["seconds"])) for r in precision if r["strategy"] == strategy]
+    for strategy in ("default", "bisect", "paper"):
+        pts = [(int(r["depth"]), float(r["seconds"])) for r in precision
+               if r["strategy"] == strategy and r["status"] != "INCOMPLETE"]
         if pts:
             ax.plot(*zip(*pts), marker="o", label=strategy)
     ax.set_yscale("log")

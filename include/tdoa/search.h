@@ -57,6 +57,9 @@ struct SearchOptions {
   int threads = 0;               // 0: all cores
   SearchStrategy strategy = SearchStrategy::kDefault;
   SearchSide side = SearchSide::kAuto;   // certified_search() only; search_receivers/senders fix it
+  // Default strategy, TDOA receiver side: narrow cells by certified interval Newton steps before
+  // splitting them (off: bisection alone, to measure what narrowing gains).
+  bool narrow = true;
   double max_seconds = std::numeric_limits<double>::infinity();
   std::int64_t max_nodes = 0;            // 0: no limit
   std::int64_t max_memory = 4LL << 30;   // bytes for boxes kept (solutions and open cells)

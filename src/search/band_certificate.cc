@@ -32,11 +32,21 @@ bool certainly_outside_extent(const ReceiverBox& box, double extent) {
   return (gx * gx + gy * gy).inf() > (Interval(extent) * extent).sup();
 }
 
-bool BandTester::certify_last_empty(const SignalData& signal, const std::vector<ReceiverBox>& boxes) const {
-  CGAL::Protect_FPU_rounding<true> protect;
-  const Interval c = speed_per_unit(problem_);
-  const Interval eps_len = c * Interval(problem_.eps);
+namespace {
 
+// A signal's bands and members in interval arithmetic, with the unit conversion, c eps, the
+// ranges and the radii enclosed rigorously. Build and use under Protect_FPU_rounding.
+struct IntervalSignal {
+  std::vector<kernel::Band<Interval>> bands;
+  std::vector<kernel::Member<Interval>> members;
+  int count = 0;
+  double rho_max = 0;
+};
+
+IntervalSignal interval_signal(const BandProblem& problem, const SignalData& signal,
+                               const std::vector<ReceiverBox>& boxes) {
+  const Interval c = speed_per_unit(problem);
+  const Interval eps_len = c * Interval(problem.eps);
   auto radius = [&](int receiver) {
     const ReceiverBox& box = boxes[static_cast<std::size_t>(receiver)];
     return radius_interval(box.x_lo, box.x_hi, box.y_lo, box.y_hi, box.cx, box.cy);
@@ -46,19 +56,20 @@ bool BandTester::certify_last_empty(const SignalData& signal, const std::vector<
   const Interval focus_radius = radius(focus_index);
   const Interval focus_range = c * Interval(signal.time[0]);
 
-  const int count = static_cast<int>(signal.heard.size()) - 1;
-  std::vector<kernel::Member<Interval>> members(signal.heard.size());
+  IntervalSignal result;
+  result.count = static_cast<int>(signal.heard.size()) - 1;
+  result.members.resize(signal.heard.size());
   for (std::size_t k = 0; k < signal.heard.size(); ++k) {
     const ReceiverBox& box = boxes[static_cast<std::size_t>(signal.heard[k])];
-    members[k] = {Interval(box.cx), Interval(box.cy), Interval(box.x_lo), Interval(box.x_hi),
-                  Interval(box.y_lo), Interval(box.y_hi), c * Interval(signal.time[k]), eps_len,
-                  radius(signal.heard[k])};
+    result.members[k] = {Interval(box.cx), Interval(box.cy), Interval(box.x_lo), Interval(box.x_hi),
+                         Interval(box.y_lo), Interval(box.y_hi), c * Interval(signal.time[k]), eps_len,
+                         radius(signal.heard[k])};
   }
-  std::vector<kernel::Band<Interval>> bands(static_cast<std::size_t>(count));
-  for (int k = 0; k < count; ++k) {
+  result.bands.resize(static_cast<std::size_t>(result.count));
+  for (int k = 0; k < result.count; ++k) {
     const int receiver = signal.heard[static_cast<std::size_t>(k) + 1];
     const ReceiverBox& other = boxes[static_cast<std::size_t>(receiver)];
-    kernel::Band<Interval>& band = bands[static_cast<std::size_t>(k)];
+    kernel::Band<Interval>& band = result.bands[static_cast<std::size_t>(k)];
     band.cx = Interval(other.cx) - focus.cx;
     band.cy = Interval(other.cy) - focus.cy;
     band.squared = CGAL::square(band.cx) + CGAL::square(band.cy);
@@ -68,29 +79,83 @@ bool BandTester::certify_last_empty(const SignalData& signal, const std::vector<
     band.a = delta - tolerance;
     band.b = delta + tolerance;
   }
-  double rho_max = problem_.extent;
+  result.rho_max = problem.extent;
   if (focus_index != 0) {
-    rho_max = (Interval(problem_.extent) + CGAL::sqrt(CGAL::square(Interval(focus.cx)) + CGAL::square(Interval(focus.cy))) +
-               focus_radius).sup();
+    result.rho_max = (Interval(problem.extent) +
+                      CGAL::sqrt(CGAL::square(Interval(focus.cx)) + CGAL::square(Interval(focus.cy))) + focus_radius)
+                         .sup();
   }
+  return result;
+}
 
+// A piece of a cone that the intervals could not decide at once, split up to kExtraDepth times.
+struct Piece {
+  double t0, t1;
+  int extra;
+};
+
+}  // namespace
+
+bool BandTester::certify_last_empty(const SignalData& signal, const std::vector<ReceiverBox>& boxes) const {
+  CGAL::Protect_FPU_rounding<true> protect;
+  const IntervalSignal s = interval_signal(problem_, signal, boxes);
   // Every leaf of the double proof must be empty for certain; undecided leaves get split a little.
-  struct Piece {
-    double t0, t1;
-    int extra;
-  };
   std::vector<Piece> pieces;
   for (const Cone& leaf : empty_leaves_) pieces.push_back({leaf.t0, leaf.t1, 0});
   while (!pieces.empty()) {
     const Piece piece = pieces.back();
     pieces.pop_back();
-    if (kernel::cone_is_empty<IntervalOps, Interval>(bands, count, members, piece.t0, piece.t1, rho_max)) continue;
+    if (kernel::cone_is_empty<IntervalOps, Interval>(s.bands, s.count, s.members, piece.t0, piece.t1, s.rho_max)) {
+      continue;
+    }
     if (piece.extra >= kExtraDepth) return false;
     const double middle = 0.5 * (piece.t0 + piece.t1);
     pieces.push_back({piece.t0, middle, piece.extra + 1});
     pieces.push_back({middle, piece.t1, piece.extra + 1});
   }
   return true;
+}
+
+RegionVerdict BandTester::certify_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes,
+                                         PlaneBox* region) const {
+  CGAL::Protect_FPU_rounding<true> protect;
+  const IntervalSignal s = interval_signal(problem_, signal, boxes);
+  PlaneBox hull{kernel::kInfinity, -kernel::kInfinity, kernel::kInfinity, -kernel::kInfinity};
+  // Adds the sector of a cone unless the intervals prove it empty.
+  auto add = [&](double t0, double t1) {
+    double box[4];
+    if (!kernel::cone_sector<IntervalOps, Interval>(s.bands, s.count, s.members, t0, t1, s.rho_max, box)) return true;
+    if (kernel::spread_is_empty<IntervalOps, Interval>(s.members, s.count + 1, box[0], box[1], box[2], box[3])) {
+      return true;
+    }
+    hull.x_lo = std::min(hull.x_lo, box[0]), hull.x_hi = std::max(hull.x_hi, box[1]);
+    hull.y_lo = std::min(hull.y_lo, box[2]), hull.y_hi = std::max(hull.y_hi, box[3]);
+    return false;
+  };
+  for (const Cone& leaf : open_leaves_) add(leaf.t0, leaf.t1);
+  std::vector<Piece> pieces;
+  for (const Cone& leaf : empty_leaves_) pieces.push_back({leaf.t0, leaf.t1, 0});
+  while (!pieces.empty()) {
+    const Piece piece = pieces.back();
+    pieces.pop_back();
+    if (kernel::cone_is_empty<IntervalOps, Interval>(s.bands, s.count, s.members, piece.t0, piece.t1, s.rho_max)) {
+      continue;
+    }
+    if (piece.extra >= kExtraDepth) {
+      add(piece.t0, piece.t1);  // undecided: its sector joins the region, which stays an enclosure
+      continue;
+    }
+    const double middle = 0.5 * (piece.t0 + piece.t1);
+    pieces.push_back({piece.t0, middle, piece.extra + 1});
+    pieces.push_back({middle, piece.t1, piece.extra + 1});
+  }
+  // Sources lie within the extent of receiver 1, the origin.
+  const double r = problem_.extent;
+  hull.x_lo = std::max(hull.x_lo, -r), hull.x_hi = std::min(hull.x_hi, r);
+  hull.y_lo = std::max(hull.y_lo, -r), hull.y_hi = std::min(hull.y_hi, r);
+  if (!(hull.x_lo <= hull.x_hi && hull.y_lo <= hull.y_hi)) return RegionVerdict::kEmpty;
+  *region = hull;
+  return RegionVerdict::kFound;
 }
 
 }  // namespace tdoa::search

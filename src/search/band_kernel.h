@@ -129,11 +129,12 @@ void dot_range(const Band<NT>& band, const NT& e0x, const NT& e0y, const NT& e1x
   *q_lo = maybe_opposite ? NT(-band.norm) : Ops::min(q0, q1);
 }
 
-// Whether the cone of directions [t0, t1] is certainly empty for all bands: some lower end
-// exceeds some upper end (or rho_max, or is infinite) for every direction in the cone.
+// The bounding box of the sources the focus bands leave in the cone of directions [t0, t1]:
+// the sector {F + rho e : rho in [lower, upper], e in the cone}. False when the bands alone leave
+// nothing: some lower end exceeds some upper end (or rho_max, or is infinite) for every direction.
 template <class Ops, class NT, class Bands, class Members>
-bool cone_is_empty(const Bands& bands, int count, const Members& members, double t0, double t1,
-                   double rho_max) {
+bool cone_sector(const Bands& bands, int count, const Members& members, double t0, double t1, double rho_max,
+                 double* box) {
   double p0x, p0y, p1x, p1y;
   square_point(t0, &p0x, &p0y);
   square_point(t1 == 8 ? 0 : t1, &p1x, &p1y);
@@ -147,11 +148,10 @@ bool cone_is_empty(const Bands& bands, int count, const Members& members, double
     dot_range<Ops>(bands[k], e0x, e0y, e1x, e1y, &q_lo, &q_hi);
     lower = std::max(lower, rho_lower<Ops>(bands[k], q_hi));
     upper = std::min(upper, rho_upper<Ops>(bands[k], q_lo));
-    if (lower > upper) return true;
+    if (lower > upper) return false;
   }
-  // The sources the focus bands leave lie in the sector {F + rho e : rho in [lower, upper], e in
-  // the cone}. Its bounding box is spanned by its four corners: cones start and end on the axes
-  // and diagonals, so no cone's arc passes an axis inside. Test all receivers together on it.
+  // The sector's bounding box is spanned by its four corners: cones start and end on the axes and
+  // diagonals, so no cone's arc passes an axis inside.
   double x_lo = kInfinity, x_hi = -kInfinity, y_lo = kInfinity, y_hi = -kInfinity;
   for (const double rho : {lower, upper}) {
     for (int end = 0; end < 2; ++end) {
@@ -161,7 +161,18 @@ bool cone_is_empty(const Bands& bands, int count, const Members& members, double
       y_lo = std::min(y_lo, Ops::lower(y)), y_hi = std::max(y_hi, Ops::upper(y));
     }
   }
-  return spread_is_empty<Ops, NT>(members, count + 1, x_lo, x_hi, y_lo, y_hi);
+  box[0] = x_lo, box[1] = x_hi, box[2] = y_lo, box[3] = y_hi;
+  return true;
+}
+
+// Whether the cone of directions [t0, t1] certainly holds no source: the bands leave nothing, or
+// on the sector they leave no emission time fits all receivers together.
+template <class Ops, class NT, class Bands, class Members>
+bool cone_is_empty(const Bands& bands, int count, const Members& members, double t0, double t1,
+                   double rho_max) {
+  double box[4];
+  if (!cone_sector<Ops, NT>(bands, count, members, t0, t1, rho_max, box)) return true;
+  return spread_is_empty<Ops, NT>(members, count + 1, box[0], box[1], box[2], box[3]);
 }
 
 }  // namespace tdoa::search::kernel

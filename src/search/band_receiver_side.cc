@@ -1,5 +1,6 @@
 // The receiver side for TDOA data: receiver coordinates in the gauge frame, each cell tested
 // signal by signal with the certified band test (band_test.h).
+#include "search/band_contractor.h"
 #include "search/band_test.h"
 #include "search/search_side.h"
 
@@ -12,6 +13,18 @@
 namespace tdoa::search {
 namespace {
 
+// Cells narrower than this share of the extent are narrowed by interval Newton steps before they
+// are split (band_contractor.h); wider ones rarely gain from it, and their source regions are
+// costly to enclose (1/16 and 1/64 were slower on the paper's protocol at m = 20).
+constexpr double kNarrowBelow = 1.0 / 256;
+constexpr int kMaxNarrowings = 8;         // rounds per cell while each shrinks it enough
+constexpr double kEnoughShrink = 0.75;    // another round only if the widths' sum fell below this share
+// A source region inherited from an ancestor at least this many times wider is enclosed afresh:
+// the Newton step's second-order terms grow with the regions, so stale wide ones stall it.
+constexpr double kRefreshRegions = 4;
+constexpr double kBackOff = 16;           // after a round that gains nothing, wait until the radius is this much smaller
+constexpr std::size_t kRegionSlots = 5;   // x_lo, x_hi, y_lo, y_hi, radius of the cell enclosed at
+
 class BandReceiverSide;
 
 class BandCellTest : public CellTest {
@@ -21,13 +34,18 @@ class BandCellTest : public CellTest {
 
  private:
   const BandReceiverSide& side_;
+  // Narrows the cell by Newton steps; false if that proves it empty.
+  bool narrow(Cell& cell);
+
   BandTester tester_;
   std::vector<ReceiverBox> boxes_;
+  std::vector<PlaneBox> regions_;
 };
 
 class BandReceiverSide : public Side {
  public:
-  BandReceiverSide(const Instance& instance, double eps, double extent) : n_(instance.num_receivers()) {
+  BandReceiverSide(const Instance& instance, double eps, double extent, bool narrow)
+      : n_(instance.num_receivers()), narrow_(narrow) {
     problem_.speed = instance.speed;
     problem_.time_unit = instance.time_unit;
     problem_.sample_rate = instance.sample_rate;
@@ -53,7 +71,12 @@ class BandReceiverSide : public Side {
     cell.hi.assign(static_cast<std::size_t>(2 * n_ - 3), r);
     cell.lo[0] = 0;  // receiver 2 on the positive x-axis
     if (n_ >= 3) cell.lo[2] = 0;  // receiver 3 in the upper half plane
+    // Per signal: the direction last found feasible; then its source region (x_lo NaN: none yet)
+    // and the cell radius at which the cones enclosed it.
     cell.witness.assign(signals_.size(), 0.5);
+    // Last, the radius below which narrowing is tried next (it backs off where it gains nothing).
+    cell.witness.resize((1 + kRegionSlots) * signals_.size(), std::nan(""));
+    cell.witness.push_back(kNarrowBelow * problem_.extent);
     return cell;
   }
 
@@ -89,9 +112,11 @@ class BandReceiverSide : public Side {
   const BandProblem& problem() const { return problem_; }
   const std::vector<SignalData>& signals() const { return signals_; }
   int n() const { return n_; }
+  bool narrows() const { return narrow_; }
 
  private:
   int n_;
+  bool narrow_;
   BandProblem problem_;
   std::vector<SignalData> signals_;
 };
@@ -108,6 +133,52 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
     if (tester_.test(signals[j], boxes_, &cell.witness[j]) != Verdict::kEmpty) continue;
     if (tester_.certify_last_empty(signals[j], boxes_)) return false;
     ++*uncertified;
+  }
+  if (side_.narrows() && half_width(cell) <= cell.witness.back()) return narrow(cell);
+  return true;
+}
+
+bool BandCellTest::narrow(Cell& cell) {
+  const std::vector<SignalData>& signals = side_.signals();
+  const std::size_t m = signals.size();
+  regions_.resize(m);
+  auto width_sum = [&cell] {
+    double sum = 0;
+    for (std::size_t k = 0; k < cell.lo.size(); ++k) sum += cell.hi[k] - cell.lo[k];
+    return sum;
+  };
+  for (int round = 0; round < kMaxNarrowings; ++round) {
+    const double radius = half_width(cell);
+    for (std::size_t j = 0; j < m; ++j) {
+      double* stored = &cell.witness[m + kRegionSlots * j];
+      PlaneBox& region = regions_[j];
+      region = {stored[0], stored[1], stored[2], stored[3]};
+      if (!std::isnan(region.x_lo) && !(radius * kRefreshRegions <= stored[4])) continue;
+      PlaneBox fresh;
+      const RegionVerdict verdict = tester_.source_region(signals[j], boxes_, &fresh);
+      if (verdict == RegionVerdict::kEmpty) return false;
+      stored[4] = radius;
+      if (verdict == RegionVerdict::kFound) {
+        // Both enclose the sources: keep their intersection.
+        if (std::isnan(region.x_lo)) region = fresh;
+        region = {std::max(region.x_lo, fresh.x_lo), std::min(region.x_hi, fresh.x_hi),
+                  std::max(region.y_lo, fresh.y_lo), std::min(region.y_hi, fresh.y_hi)};
+        if (!(region.x_lo <= region.x_hi && region.y_lo <= region.y_hi)) return false;
+      }
+    }
+    const double before = width_sum();
+    const Narrowing outcome = narrow_cell(side_.problem(), signals, side_.n(), &cell.lo, &cell.hi, &regions_);
+    if (outcome == Narrowing::kEmpty) return false;
+    for (std::size_t j = 0; j < m; ++j) {
+      double* stored = &cell.witness[m + kRegionSlots * j];
+      stored[0] = regions_[j].x_lo, stored[1] = regions_[j].x_hi, stored[2] = regions_[j].y_lo, stored[3] = regions_[j].y_hi;
+    }
+    side_.receiver_boxes(cell.lo, cell.hi, &boxes_);
+    if (outcome == Narrowing::kSame || width_sum() > kEnoughShrink * before) {
+      // Little gained: try again only once the cell is several times smaller.
+      if (round == 0) cell.witness.back() = radius / kBackOff;
+      break;
+    }
   }
   return true;
 }
@@ -222,8 +293,8 @@ Configuration BandReceiverSide::start(const Box& box) const {
 
 }  // namespace
 
-std::unique_ptr<Side> make_band_receiver_side(const Instance& instance, double eps, double extent) {
-  return std::make_unique<BandReceiverSide>(instance, eps, extent);
+std::unique_ptr<Side> make_band_receiver_side(const Instance& instance, double eps, double extent, bool narrow) {
+  return std::make_unique<BandReceiverSide>(instance, eps, extent, narrow);
 }
 
 }  // namespace tdoa::search

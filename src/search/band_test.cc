@@ -10,6 +10,7 @@ namespace {
 
 constexpr int kMaxConeDepth = 12;      // below 2^-12 of a side, give up and keep the box
 constexpr int kInitialCones = 8;       // half-sides of the square: 45 degrees each
+constexpr std::size_t kMaxRegionCones = 32;  // source_region gives up beyond this many open cones
 
 using kernel::Band;
 using kernel::DoubleOps;
@@ -133,6 +134,47 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
     stack_.push_back({cone.t0, middle, cone.depth + 1});
   }
   return Verdict::kEmpty;
+}
+
+RegionVerdict BandTester::source_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes,
+                                        PlaneBox* region) {
+  const std::size_t heard = signal.heard.size();
+  if (bands_.size() < heard) bands_.resize(heard), members_.resize(heard);
+  Band<double>* b = bands_.data();
+  Member<double>* m = members_.data();
+  const double eps_len = problem_.speed_per_unit * problem_.eps;
+  const int count = make_bands(signal, boxes, eps_len, b);
+  make_members(signal, boxes, eps_len, m);
+  const double rho_max = rho_max_of(signal, boxes, problem_.extent);
+  // A cone is fine enough once its sector is no wider across than the receiver boxes.
+  double scale = 0;
+  for (std::size_t k = 0; k < heard; ++k) scale = std::max(scale, m[k].radius);
+
+  stack_.clear();
+  empty_leaves_.clear();
+  open_leaves_.clear();
+  for (int c = kInitialCones - 1; c >= 0; --c) stack_.push_back({c * 1.0, c + 1.0, 0});
+  while (!stack_.empty()) {
+    const Cone cone = stack_.back();
+    stack_.pop_back();
+    double box[4];
+    if (!kernel::cone_sector<DoubleOps, double>(b, count, m, cone.t0, cone.t1, rho_max, box) ||
+        kernel::spread_is_empty<DoubleOps, double>(m, count + 1, box[0], box[1], box[2], box[3])) {
+      empty_leaves_.push_back(cone);
+      continue;
+    }
+    const double reach = std::max({std::abs(box[0] - m[0].cx), std::abs(box[1] - m[0].cx),
+                                   std::abs(box[2] - m[0].cy), std::abs(box[3] - m[0].cy)});
+    if (cone.depth < kMaxConeDepth && (cone.t1 - cone.t0) * reach > 2 * scale) {
+      const double middle = 0.5 * (cone.t0 + cone.t1);
+      stack_.push_back({middle, cone.t1, cone.depth + 1});
+      stack_.push_back({cone.t0, middle, cone.depth + 1});
+      continue;
+    }
+    open_leaves_.push_back(cone);
+    if (open_leaves_.size() > kMaxRegionCones) return RegionVerdict::kTooWide;
+  }
+  return certify_region(signal, boxes, region);
 }
 
 bool BandTester::source_along(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double t,

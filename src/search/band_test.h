@@ -34,6 +34,17 @@ struct SignalData {
   std::vector<double> range;          // speed_per_unit * time, double
 };
 
+// A box in the plane: where a signal's source may lie.
+struct PlaneBox {
+  double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
+};
+
+enum class RegionVerdict {
+  kEmpty,    // certified: no source position explains the signal
+  kFound,    // the region encloses every source position that does
+  kTooWide,  // the feasible directions did not narrow to a few cones: no region
+};
+
 enum class Verdict {
   kFeasible,  // a source position was found for which an emission time fits every receiver
   kEmpty,     // in double precision no direction admits one (still to be certified)
@@ -54,6 +65,12 @@ class BandTester {
   // only if emptiness is certain.
   bool certify_last_empty(const SignalData& signal, const std::vector<ReceiverBox>& boxes) const;
 
+  // Encloses every source position that explains `signal` for some receiver positions in their
+  // boxes: the cones of a double-precision pass (split until their sectors are about as wide as
+  // the receiver boxes), each re-bounded in interval arithmetic; the empty cones are re-certified,
+  // and one that fails adds its sector instead.
+  RegionVerdict source_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes, PlaneBox* region);
+
   // A source position along direction `t` (from the focus) for which an emission time fits every
   // receiver within its tolerance (c eps + box radius), if the test finds one. Used to build
   // representatives.
@@ -70,6 +87,11 @@ class BandTester {
   std::vector<kernel::Band<double>> bands_;
   std::vector<kernel::Member<double>> members_;
   std::vector<Cone> empty_leaves_;
+  std::vector<Cone> open_leaves_;  // source_region: cones that may hold sources
+
+  // The interval half of source_region: hulls open_leaves_ and re-certifies empty_leaves_.
+  RegionVerdict certify_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes,
+                               PlaneBox* region) const;
 };
 
 // Certified: true only if receiver box `box` has no point within `extent` of the origin.

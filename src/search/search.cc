@@ -57,10 +57,11 @@ double default_extent(const Instance& instance) {
 }
 
 // The side that searches `side` (not kAuto): TDOA receivers by bands, everything else by rings.
-std::unique_ptr<search::Side> make_side(const Instance& instance, SearchSide side, double eps, double extent) {
+std::unique_ptr<search::Side> make_side(const Instance& instance, SearchSide side, double eps, double extent,
+                                        bool narrow = false) {
   if (side == SearchSide::kSenders) return search::make_ring_sender_side(instance, eps, extent);
   if (instance.mode == Mode::kToa) return search::make_ring_receiver_side(instance, eps, extent);
-  return search::make_band_receiver_side(instance, eps, extent);
+  return search::make_band_receiver_side(instance, eps, extent, narrow);
 }
 
 // Clusters, largest first, each with a representative refined from its most central box.
@@ -136,7 +137,8 @@ SearchResult run_search(const Instance& instance, const SearchOptions& options) 
   result.degrees_of_freedom = degrees_of_freedom(instance);
   result.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 
-  const std::unique_ptr<search::Side> side = make_side(instance, result.side, result.eps, result.extent);
+  const bool narrow = options.strategy == SearchStrategy::kDefault && options.narrow;
+  const std::unique_ptr<search::Side> side = make_side(instance, result.side, result.eps, result.extent, narrow);
   result.variables = side->variables();
 
   search::Exploration exploration = search::explore(
