@@ -88,11 +88,31 @@ IntervalSignal interval_signal(const BandProblem& problem, const SignalData& sig
   return result;
 }
 
-// A piece of a cone that the intervals could not decide at once, split up to kExtraDepth times.
-struct Piece {
-  double t0, t1;
-  int extra;
-};
+// Re-checks the cones in intervals, splitting a piece they cannot decide up to kExtraDepth more
+// times; calls undecided(t0, t1) for each piece still undecided then, and stops if it says false.
+template <class Cones, class Undecided>
+void recheck_empty(const IntervalSignal& s, const Cones& cones, Undecided undecided) {
+  struct Piece {
+    double t0, t1;
+    int extra;
+  };
+  std::vector<Piece> pieces;
+  for (const auto& cone : cones) pieces.push_back({cone.t0, cone.t1, 0});
+  while (!pieces.empty()) {
+    const Piece piece = pieces.back();
+    pieces.pop_back();
+    if (kernel::cone_is_empty<IntervalOps, Interval>(s.bands, s.count, s.members, piece.t0, piece.t1, s.rho_max)) {
+      continue;
+    }
+    if (piece.extra >= kExtraDepth) {
+      if (!undecided(piece.t0, piece.t1)) return;
+      continue;
+    }
+    const double middle = 0.5 * (piece.t0 + piece.t1);
+    pieces.push_back({piece.t0, middle, piece.extra + 1});
+    pieces.push_back({middle, piece.t1, piece.extra + 1});
+  }
+}
 
 }  // namespace
 
@@ -100,20 +120,9 @@ bool BandTester::certify_last_empty(const SignalData& signal, const std::vector<
   CGAL::Protect_FPU_rounding<true> protect;
   const IntervalSignal s = interval_signal(problem_, signal, boxes);
   // Every leaf of the double proof must be empty for certain; undecided leaves get split a little.
-  std::vector<Piece> pieces;
-  for (const Cone& leaf : empty_leaves_) pieces.push_back({leaf.t0, leaf.t1, 0});
-  while (!pieces.empty()) {
-    const Piece piece = pieces.back();
-    pieces.pop_back();
-    if (kernel::cone_is_empty<IntervalOps, Interval>(s.bands, s.count, s.members, piece.t0, piece.t1, s.rho_max)) {
-      continue;
-    }
-    if (piece.extra >= kExtraDepth) return false;
-    const double middle = 0.5 * (piece.t0 + piece.t1);
-    pieces.push_back({piece.t0, middle, piece.extra + 1});
-    pieces.push_back({middle, piece.t1, piece.extra + 1});
-  }
-  return true;
+  bool certain = true;
+  recheck_empty(s, empty_leaves_, [&certain](double, double) { return certain = false; });
+  return certain;
 }
 
 RegionVerdict BandTester::certify_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes,
@@ -124,31 +133,17 @@ RegionVerdict BandTester::certify_region(const SignalData& signal, const std::ve
   // Adds the sector of a cone unless the intervals prove it empty.
   auto add = [&](double t0, double t1) {
     double box[4];
-    if (!kernel::cone_sector<IntervalOps, Interval>(s.bands, s.count, s.members, t0, t1, s.rho_max, box)) return true;
-    if (kernel::spread_is_empty<IntervalOps, Interval>(s.members, s.count + 1, box[0], box[1], box[2], box[3])) {
-      return true;
-    }
+    if (!kernel::cone_sector<IntervalOps, Interval>(s.bands, s.count, s.members, t0, t1, s.rho_max, box)) return;
+    if (kernel::spread_is_empty<IntervalOps, Interval>(s.members, s.count + 1, box[0], box[1], box[2], box[3])) return;
     hull.x_lo = std::min(hull.x_lo, box[0]), hull.x_hi = std::max(hull.x_hi, box[1]);
     hull.y_lo = std::min(hull.y_lo, box[2]), hull.y_hi = std::max(hull.y_hi, box[3]);
-    return false;
   };
   for (const Cone& leaf : open_leaves_) add(leaf.t0, leaf.t1);
-  std::vector<Piece> pieces;
-  for (const Cone& leaf : empty_leaves_) pieces.push_back({leaf.t0, leaf.t1, 0});
-  while (!pieces.empty()) {
-    const Piece piece = pieces.back();
-    pieces.pop_back();
-    if (kernel::cone_is_empty<IntervalOps, Interval>(s.bands, s.count, s.members, piece.t0, piece.t1, s.rho_max)) {
-      continue;
-    }
-    if (piece.extra >= kExtraDepth) {
-      add(piece.t0, piece.t1);  // undecided: its sector joins the region, which stays an enclosure
-      continue;
-    }
-    const double middle = 0.5 * (piece.t0 + piece.t1);
-    pieces.push_back({piece.t0, middle, piece.extra + 1});
-    pieces.push_back({middle, piece.t1, piece.extra + 1});
-  }
+  // An empty cone the intervals cannot decide adds its sector: the region stays an enclosure.
+  recheck_empty(s, empty_leaves_, [&add](double t0, double t1) {
+    add(t0, t1);
+    return true;
+  });
   // Sources lie within the extent of receiver 1, the origin.
   const double r = problem_.extent;
   hull.x_lo = std::max(hull.x_lo, -r), hull.x_hi = std::min(hull.x_hi, r);

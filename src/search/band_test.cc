@@ -101,15 +101,20 @@ bool feasible_point(const Band<double>* bands, int count, const Member<double>* 
 
 }  // namespace
 
-Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness) {
+int BandTester::prepare(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* rho_max) {
   const std::size_t heard = signal.heard.size();
   if (bands_.size() < heard) bands_.resize(heard), members_.resize(heard);
+  const double eps_len = problem_.speed_per_unit * problem_.eps;
+  make_members(signal, boxes, eps_len, members_.data());
+  *rho_max = rho_max_of(signal, boxes, problem_.extent);
+  return make_bands(signal, boxes, eps_len, bands_.data());
+}
+
+Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness) {
+  double rho_max;
+  const int count = prepare(signal, boxes, &rho_max);
   Band<double>* b = bands_.data();
   Member<double>* m = members_.data();
-  const double eps_len = problem_.speed_per_unit * problem_.eps;
-  const int count = make_bands(signal, boxes, eps_len, b);
-  make_members(signal, boxes, eps_len, m);
-  const double rho_max = rho_max_of(signal, boxes, problem_.extent);
 
   double x, y;
   if (feasible_point(b, count, m, *witness, rho_max, &x, &y)) return Verdict::kFeasible;
@@ -138,17 +143,13 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
 
 RegionVerdict BandTester::source_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes,
                                         PlaneBox* region) {
-  const std::size_t heard = signal.heard.size();
-  if (bands_.size() < heard) bands_.resize(heard), members_.resize(heard);
+  double rho_max;
+  const int count = prepare(signal, boxes, &rho_max);
   Band<double>* b = bands_.data();
   Member<double>* m = members_.data();
-  const double eps_len = problem_.speed_per_unit * problem_.eps;
-  const int count = make_bands(signal, boxes, eps_len, b);
-  make_members(signal, boxes, eps_len, m);
-  const double rho_max = rho_max_of(signal, boxes, problem_.extent);
   // A cone is fine enough once its sector is no wider across than the receiver boxes.
   double scale = 0;
-  for (std::size_t k = 0; k < heard; ++k) scale = std::max(scale, m[k].radius);
+  for (int k = 0; k <= count; ++k) scale = std::max(scale, m[k].radius);
 
   stack_.clear();
   empty_leaves_.clear();

@@ -82,6 +82,9 @@ class BandTester {
     double t0, t1;
     int depth;
   };
+  // Fills bands_ and members_ for the signal in double precision; returns the number of bands.
+  int prepare(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* rho_max);
+
   const BandProblem& problem_;
   std::vector<Cone> stack_;
   std::vector<kernel::Band<double>> bands_;

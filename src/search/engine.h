@@ -29,7 +29,8 @@ class CellTest {
   virtual ~CellTest() = default;
   // False only when it is certified that no solution lies in the cell. A fast "empty" that the
   // certificate cannot confirm keeps the cell and adds one to *uncertified. May update the
-  // cell's witness, which its children inherit.
+  // cell's witness, which its children inherit, and may narrow the cell's bounds to a sub-box
+  // that is certified to hold every solution the cell held.
   virtual bool may_hold_solution(Cell& cell, std::int64_t* uncertified) = 0;
 };
 

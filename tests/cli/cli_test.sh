@@ -101,6 +101,9 @@ expect 3 "five.truth.json: at /receivers: has 5 receivers but the instance has 4
 # The certified search on the bundled example: unique, verified, and it matches the truth.
 expect 0 "^UNIQUE: one cluster" -- "$tdoa" solve "$data/unit-disc.csv" --width 1e-3 -q -o "$work/solved.json"
 expect 0 "^PASS" -- "$tdoa" verify "$data/unit-disc.csv" "$work/solved.json"
+# Narrowing makes a fine width cheap: exact data certified to 1e-7 with the verified solution.
+expect 0 "^UNIQUE: one cluster" -- "$tdoa" solve "$data/unit-disc.csv" --eps 1e-9 --width 1e-7 --max-nodes 200000 -q
+expect 0 "^UNIQUE: one cluster" -- "$tdoa" solve "$data/unit-disc.csv" --width 1e-3 --no-narrow -q
 expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/solved.json" "$data/unit-disc.truth.json" --max-error 1e-6
 expect 5 "^INCOMPLETE: stopped by a limit" -- "$tdoa" solve "$data/unit-disc.csv" --max-nodes 500 -q -o "$work/partial.json"
 expect 0 '"status": "INCOMPLETE"' -- cat "$work/partial.json"
