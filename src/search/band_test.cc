@@ -121,7 +121,16 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
 
   stack_.clear();
   empty_leaves_.clear();
-  for (int c = kInitialCones - 1; c >= 0; --c) stack_.push_back({c * 1.0, c + 1.0, 0});
+  // The cone holding the inherited direction first, then its neighbours outwards: a feasible
+  // direction, if any, is most likely near the one that served the parent.
+  const double start = *witness;
+  const int home = std::clamp(static_cast<int>(start), 0, kInitialCones - 1);
+  for (int k = kInitialCones - 1; k >= 0; --k) {
+    // k = 0 is popped first: home, then home + 1, home - 1, home + 2, ...
+    const int step = (k + 1) / 2 * (k % 2 == 1 ? 1 : -1);
+    const int c = ((home + step) % kInitialCones + kInitialCones) % kInitialCones;
+    stack_.push_back({c * 1.0, c + 1.0, 0});
+  }
   while (!stack_.empty()) {
     const Cone cone = stack_.back();
     stack_.pop_back();
@@ -135,8 +144,11 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
       return Verdict::kFeasible;
     }
     if (cone.depth >= kMaxConeDepth) return Verdict::kUnknown;
-    stack_.push_back({middle, cone.t1, cone.depth + 1});
-    stack_.push_back({cone.t0, middle, cone.depth + 1});
+    // The half nearer the inherited direction is searched first.
+    const Cone low{cone.t0, middle, cone.depth + 1}, high{middle, cone.t1, cone.depth + 1};
+    const bool high_first = start >= middle;
+    stack_.push_back(high_first ? low : high);
+    stack_.push_back(high_first ? high : low);
   }
   return Verdict::kEmpty;
 }
