@@ -2,6 +2,7 @@
 // enclosed), statuses, and determinism across strategies and thread counts.
 #include "search/band_contractor.h"
 #include "search/band_test.h"
+#include "search/search_side.h"
 #include "test_support.h"
 
 #include <tdoa/best_fit.h>
@@ -185,9 +186,9 @@ std::vector<ReceiverBox> cell_boxes(const std::vector<double>& lo, const std::ve
   std::vector<ReceiverBox> boxes(static_cast<std::size_t>(n));
   for (int i = 1; i < n; ++i) {
     ReceiverBox& b = boxes[static_cast<std::size_t>(i)];
-    const std::size_t x = i == 1 ? 0 : static_cast<std::size_t>(2 * i - 3);
+    const auto x = static_cast<std::size_t>(search::gauge_x_index(i));
     b.x_lo = lo[x], b.x_hi = hi[x];
-    if (i >= 2) b.y_lo = lo[x + 1], b.y_hi = hi[x + 1];
+    if (const int y = search::gauge_y_index(i); y >= 0) b.y_lo = lo[static_cast<std::size_t>(y)], b.y_hi = hi[static_cast<std::size_t>(y)];
     b.cx = 0.5 * (b.x_lo + b.x_hi), b.cy = 0.5 * (b.y_lo + b.y_hi);
     b.radius = search::certified_radius(b.x_lo, b.x_hi, b.y_lo, b.y_hi, b.cx, b.cy);
   }

@@ -3,6 +3,7 @@
 // precondition, so their rounding cannot affect soundness.
 #include "search/band_contractor.h"
 #include "search/interval.h"
+#include "search/search_side.h"
 
 #include <Eigen/Dense>
 
@@ -21,9 +22,6 @@ bool intersect(Interval* a, const Interval& b) {
 
 double middle(const Interval& a) { return std::clamp(0.5 * a.inf() + 0.5 * a.sup(), a.inf(), a.sup()); }
 
-// Where receiver i's coordinates are among the cell's; -1 where the gauge fixes one at 0.
-int x_index(int i) { return i == 0 ? -1 : (i == 1 ? 0 : 2 * i - 3); }
-int y_index(int i) { return i <= 1 ? -1 : 2 * i - 2; }
 
 // One signal linearized over the cell: e_i = |M_i - S| + w - d_i for its heard receivers.
 struct Linearized {
@@ -92,12 +90,12 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
   for (std::size_t k = 0; k < d; ++k) centre[k] = middle(Interval((*lo)[k], (*hi)[k]));
   for (int i = 0; i < n; ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    if (x_index(i) >= 0) {
-      const auto k = static_cast<std::size_t>(x_index(i));
+    if (gauge_x_index(i) >= 0) {
+      const auto k = static_cast<std::size_t>(gauge_x_index(i));
       mx[ui] = Interval((*lo)[k], (*hi)[k]), m0x[ui] = centre[k];
     }
-    if (y_index(i) >= 0) {
-      const auto k = static_cast<std::size_t>(y_index(i));
+    if (gauge_y_index(i) >= 0) {
+      const auto k = static_cast<std::size_t>(gauge_y_index(i));
       my[ui] = Interval((*lo)[k], (*hi)[k]), m0y[ui] = centre[k];
     }
   }
@@ -163,8 +161,8 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
         const double weight = q(r, v);
         const auto ur = static_cast<std::size_t>(r);
         const int i = t.receivers[ur];
-        if (x_index(i) >= 0) row[static_cast<std::size_t>(x_index(i))] += weight * t.ux[ur];
-        if (y_index(i) >= 0) row[static_cast<std::size_t>(y_index(i))] += weight * t.uy[ur];
+        if (gauge_x_index(i) >= 0) row[static_cast<std::size_t>(gauge_x_index(i))] += weight * t.ux[ur];
+        if (gauge_y_index(i) >= 0) row[static_cast<std::size_t>(gauge_y_index(i))] += weight * t.uy[ur];
         rhs += weight * (allowed - t.e0[ur]);
         source_x -= weight * t.ux[ur];
         source_y -= weight * t.uy[ur];
@@ -214,8 +212,8 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
       const int i = t.receivers[q];
       jacobian[q * 3] = -t.ux[q], jacobian[q * 3 + 1] = -t.uy[q], jacobian[q * 3 + 2] = Interval(1);
       Interval moved(0);
-      if (x_index(i) >= 0) moved += t.ux[q] * dm[static_cast<std::size_t>(x_index(i))];
-      if (y_index(i) >= 0) moved += t.uy[q] * dm[static_cast<std::size_t>(y_index(i))];
+      if (gauge_x_index(i) >= 0) moved += t.ux[q] * dm[static_cast<std::size_t>(gauge_x_index(i))];
+      if (gauge_y_index(i) >= 0) moved += t.uy[q] * dm[static_cast<std::size_t>(gauge_y_index(i))];
       rhs[q] = allowed - t.e0[q] - moved;
     }
     std::vector<Interval> g, beta, offsets{t.dsx, t.dsy, t.dw};

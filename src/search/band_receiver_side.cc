@@ -89,11 +89,8 @@ class BandReceiverSide : public Side {
     for (int i = 0; i < n_; ++i) {
       ReceiverBox& b = (*boxes)[static_cast<std::size_t>(i)];
       b = ReceiverBox{};
-      if (i >= 1) {
-        const std::size_t x = i == 1 ? 0 : static_cast<std::size_t>(2 * i - 3);
-        b.x_lo = lo[x], b.x_hi = hi[x];
-        if (i >= 2) b.y_lo = lo[x + 1], b.y_hi = hi[x + 1];
-      }
+      if (const int x = gauge_x_index(i); x >= 0) b.x_lo = lo[static_cast<std::size_t>(x)], b.x_hi = hi[static_cast<std::size_t>(x)];
+      if (const int y = gauge_y_index(i); y >= 0) b.y_lo = lo[static_cast<std::size_t>(y)], b.y_hi = hi[static_cast<std::size_t>(y)];
       b.cx = 0.5 * (b.x_lo + b.x_hi);
       b.cy = 0.5 * (b.y_lo + b.y_hi);
       const double hx = b.x_hi - b.cx, hy = b.y_hi - b.cy;

@@ -42,6 +42,11 @@ std::unique_ptr<Side> make_ring_receiver_side(const Instance& instance, double e
 // plane (to_gauge_frame applied to the points themselves).
 Eigen::VectorXd gauge_coordinates(const Eigen::MatrixXd& points);
 
+// Where point i's (0-based) coordinates sit among the gauge coordinates (x2, x3, y3, x4, y4, ...);
+// -1 where the gauge fixes one (point 1 at the origin, point 2 on the x-axis).
+inline int gauge_x_index(int i) { return i == 0 ? -1 : (i == 1 ? 0 : 2 * i - 3); }
+inline int gauge_y_index(int i) { return i <= 1 ? -1 : 2 * i - 2; }
+
 // Points (2 x k) at the gauge coordinates x: the inverse of gauge_coordinates in the gauge frame.
 Eigen::MatrixXd points_at(const Eigen::VectorXd& x, int k);
 
