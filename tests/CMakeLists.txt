@@ -13,12 +13,15 @@ add_executable(tdoa_tests
   simulate_test.cc
   fuzz_parsers_test.cc
   search_test.cc
+  band_linear_test.cc
   sender_search_test.cc
   refine_test.cc
   far_field_test.cc
   far_field_calibration_test.cc
   minimal_test.cc
 )
+# Evaluates certificates in interval arithmetic, which needs the rounding mode honoured.
+set_source_files_properties(band_linear_test.cc PROPERTIES COMPILE_OPTIONS "-frounding-math")
 # Tests may reach the library's internal helpers (src/) as well as its public API.
 target_include_directories(tdoa_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tdoa_tests PRIVATE tdoa::tdoa GTest::gtest_main tdoa_warnings)

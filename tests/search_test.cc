@@ -302,9 +302,10 @@ TEST(ReceiverSearch, NarrowingCertifiesFineWidthsInFewNodes) {
   EXPECT_TRUE(encloses(narrowed, truth_coordinates(s.truth)));
   EXPECT_TRUE(narrowed.clusters[0].representative.verified);
   EXPECT_LE((narrowed.clusters[0].hull.upper - narrowed.clusters[0].hull.lower).maxCoeff(), 2e-7);
+  // Bisection alone, with the same cell test, needs more nodes (or runs out of them).
   search.narrow = false;
   const SearchResult bisected = search_receivers(s.instance, search);
-  EXPECT_EQ(bisected.status, SearchStatus::kIncomplete) << bisected.brief_report();
+  EXPECT_LT(narrowed.nodes, bisected.nodes) << bisected.brief_report();
 }
 
 TEST(ReceiverSearch, IllConditionedReceiversStillEnclosed) {

@@ -2,6 +2,7 @@
 // interval arithmetic under protected rounding (CGAL::Interval_nt). This is the only translation
 // unit of the search that includes CGAL; it is compiled with -frounding-math.
 #include "search/band_kernel.h"
+#include "search/band_linear.h"
 #include "search/band_test.h"
 #include "search/interval.h"
 
@@ -88,10 +89,13 @@ IntervalSignal interval_signal(const BandProblem& problem, const SignalData& sig
   return result;
 }
 
-// Re-checks the cones in intervals, splitting a piece they cannot decide up to kExtraDepth more
-// times; calls undecided(t0, t1) for each piece still undecided then, and stops if it says false.
+// Re-checks the cones in intervals (bands, box test and linear relaxation, whose half-planes
+// `guide`, the members in double, picks), splitting a piece they cannot decide up to kExtraDepth
+// more times; calls undecided(t0, t1) for each piece still undecided then, and stops if it says
+// false.
 template <class Cones, class Undecided>
-void recheck_empty(const IntervalSignal& s, const Cones& cones, Undecided undecided) {
+void recheck_empty(const IntervalSignal& s, const kernel::Member<double>* guide, const Cones& cones,
+                   Undecided undecided) {
   struct Piece {
     double t0, t1;
     int extra;
@@ -101,7 +105,8 @@ void recheck_empty(const IntervalSignal& s, const Cones& cones, Undecided undeci
   while (!pieces.empty()) {
     const Piece piece = pieces.back();
     pieces.pop_back();
-    if (kernel::cone_is_empty<IntervalOps, Interval>(s.bands, s.count, s.members, piece.t0, piece.t1, s.rho_max)) {
+    if (kernel::cone_is_empty_linear<IntervalOps, Interval>(s.bands, s.count, s.members, guide, piece.t0, piece.t1,
+                                                            s.rho_max)) {
       continue;
     }
     if (piece.extra >= kExtraDepth) {
@@ -121,7 +126,7 @@ bool BandTester::certify_last_empty(const SignalData& signal, const std::vector<
   const IntervalSignal s = interval_signal(problem_, signal, boxes);
   // Every leaf of the double proof must be empty for certain; undecided leaves get split a little.
   bool certain = true;
-  recheck_empty(s, empty_leaves_, [&certain](double, double) { return certain = false; });
+  recheck_empty(s, members_.data(), empty_leaves_, [&certain](double, double) { return certain = false; });
   return certain;
 }
 
@@ -140,7 +145,7 @@ RegionVerdict BandTester::certify_region(const SignalData& signal, const std::ve
   };
   for (const Cone& leaf : open_leaves_) add(leaf.t0, leaf.t1);
   // An empty cone the intervals cannot decide adds its sector: the region stays an enclosure.
-  recheck_empty(s, empty_leaves_, [&add](double t0, double t1) {
+  recheck_empty(s, members_.data(), empty_leaves_, [&add](double t0, double t1) {
     add(t0, t1);
     return true;
   });

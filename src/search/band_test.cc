@@ -1,6 +1,7 @@
 #include "search/band_test.h"
 
 #include "search/band_kernel.h"
+#include "search/band_linear.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +12,9 @@ namespace {
 constexpr int kMaxConeDepth = 12;      // below 2^-12 of a side, give up and keep the box
 constexpr int kInitialCones = 8;       // half-sides of the square: 45 degrees each
 constexpr std::size_t kMaxRegionCones = 32;  // source_region gives up beyond this many open cones
+// Cones this deep and deeper also try the linear relaxation (band_linear.h) before they are split:
+// wider sectors are rarely decided by it (curvature), and it costs several cone tests.
+constexpr int kLinearFromDepth = 4;
 
 using kernel::Band;
 using kernel::DoubleOps;
@@ -99,6 +103,16 @@ bool feasible_point(const Band<double>* bands, int count, const Member<double>* 
   return false;
 }
 
+// Whether the cone certainly holds no source, in double precision: the bands and the box test
+// (band_kernel.h), and from kLinearFromDepth on the linear relaxation too.
+bool cone_is_empty(const Band<double>* bands, int count, const Member<double>* members, double t0, double t1,
+                   int depth, double rho_max) {
+  if (depth >= kLinearFromDepth) {
+    return kernel::cone_is_empty_linear<DoubleOps, double>(bands, count, members, members, t0, t1, rho_max);
+  }
+  return kernel::cone_is_empty<DoubleOps, double>(bands, count, members, t0, t1, rho_max);
+}
+
 }  // namespace
 
 int BandTester::prepare(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* rho_max) {
@@ -134,7 +148,7 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
   while (!stack_.empty()) {
     const Cone cone = stack_.back();
     stack_.pop_back();
-    if (kernel::cone_is_empty<DoubleOps, double>(b, count, m, cone.t0, cone.t1, rho_max)) {
+    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, rho_max)) {
       empty_leaves_.push_back(cone);
       continue;
     }
@@ -172,7 +186,7 @@ RegionVerdict BandTester::source_region(const SignalData& signal, const std::vec
     stack_.pop_back();
     double box[4];
     if (!kernel::cone_sector<DoubleOps, double>(b, count, m, cone.t0, cone.t1, rho_max, box) ||
-        kernel::spread_is_empty<DoubleOps, double>(m, count + 1, box[0], box[1], box[2], box[3])) {
+        cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, rho_max)) {
       empty_leaves_.push_back(cone);
       continue;
     }

@@ -1,0 +1,124 @@
+// The linear relaxation of one signal over a box of sources (src/search/band_linear.h): it never
+// certifies a box empty that holds a source explaining the signal (brute force on a grid), and it
+// certifies thin gaps that the box test of all receivers (band_kernel.h) cannot.
+// Compiled with -frounding-math: it evaluates the certificate in interval arithmetic.
+#include "search/band_linear.h"
+#include "search/interval.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace tdoa::search {
+namespace {
+
+using kernel::DoubleOps;
+using kernel::Member;
+
+Member<double> member(double cx, double cy, double half, double range, double tau) {
+  const double radius = std::nextafter(half * std::sqrt(2.0), std::numeric_limits<double>::infinity());
+  return {cx, cy, cx - half, cx + half, cy - half, cy + half, range, tau, radius};
+}
+
+struct SourceBox {
+  double x_lo, x_hi, y_lo, y_hi;
+};
+
+// Double precision says empty, and the interval re-check of its three half-planes agrees.
+bool certified_empty(const std::vector<Member<double>>& members, const SourceBox& b) {
+  const int k = static_cast<int>(members.size());
+  kernel::LinearPiece<DoubleOps, double> guess;
+  kernel::linear_relaxation<DoubleOps, double>(members.data(), k, b.x_lo, b.x_hi, b.y_lo, b.y_hi, &guess);
+  kernel::Farkas farkas;
+  if (!kernel::clip_is_empty(guess, &farkas)) return false;
+  CGAL::Protect_FPU_rounding<true> protect;
+  std::vector<Member<Interval>> enclosed;
+  for (const Member<double>& m : members) {
+    enclosed.push_back({Interval(m.cx), Interval(m.cy), Interval(m.x_lo), Interval(m.x_hi), Interval(m.y_lo),
+                        Interval(m.y_hi), Interval(m.d), Interval(m.tau), Interval(m.radius)});
+  }
+  kernel::LinearPiece<IntervalOps, Interval> piece;
+  kernel::linear_relaxation<IntervalOps, Interval>(enclosed.data(), k, b.x_lo, b.x_hi, b.y_lo, b.y_hi, &piece);
+  return kernel::farkas_excludes(piece, farkas);
+}
+
+// The exact condition at one source: some emission fits every receiver somewhere in its box.
+bool explains(const std::vector<Member<double>>& members, double x, double y) {
+  double latest = -std::numeric_limits<double>::infinity(), earliest = -latest;
+  for (const Member<double>& m : members) {
+    const double gx = std::max({m.x_lo - x, x - m.x_hi, 0.0}), gy = std::max({m.y_lo - y, y - m.y_hi, 0.0});
+    const double fx = std::max(m.x_hi - x, x - m.x_lo), fy = std::max(m.y_hi - y, y - m.y_lo);
+    latest = std::max(latest, m.d - m.tau - std::hypot(fx, fy));
+    earliest = std::min(earliest, m.d + m.tau - std::hypot(gx, gy));
+  }
+  return latest <= earliest;
+}
+
+bool brute_force_explains(const std::vector<Member<double>>& members, const SourceBox& b) {
+  constexpr int kSteps = 120;
+  for (int i = 0; i <= kSteps; ++i) {
+    for (int j = 0; j <= kSteps; ++j) {
+      if (explains(members, b.x_lo + (b.x_hi - b.x_lo) * i / kSteps, b.y_lo + (b.y_hi - b.y_lo) * j / kSteps)) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+// The box test of band_kernel.h on the same box of sources.
+bool box_test_empty(const std::vector<Member<double>>& members, const SourceBox& b) {
+  return kernel::spread_is_empty<DoubleOps, double>(members, static_cast<int>(members.size()), b.x_lo, b.x_hi,
+                                                    b.y_lo, b.y_hi);
+}
+
+TEST(LinearRelaxation, NeverCertifiesAnExplainableBoxEmptyAndSeesThinGaps) {
+  std::mt19937 engine(11);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  const double tau = 1e-9;
+  int certified = 0, thin_gaps = 0, explainable = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    // Receiver 1 at the origin (a point), three more in small boxes; a box of sources around a
+    // source S about a unit away.
+    std::vector<std::array<double, 3>> receivers = {{0, 0, 0}};
+    for (int i = 1; i < 4; ++i) receivers.push_back({unit(engine), unit(engine), 0.01 * std::abs(unit(engine))});
+    const double sx = 1.5 * unit(engine), sy = 1.5 * unit(engine);
+    const double half = 0.002 + 0.03 * std::abs(unit(engine));
+    const SourceBox box{sx - half * (1 + unit(engine)) / 2, sx + half * (1 + unit(engine)) / 2,
+                        sy - half * (1 + unit(engine)) / 2, sy + half * (1 + unit(engine)) / 2};
+    // Ranges from S and receiver positions inside their boxes; odd trials move one range a
+    // little, which often leaves a thin gap.
+    const double emission = unit(engine);
+    std::vector<Member<double>> members;
+    for (std::size_t i = 0; i < receivers.size(); ++i) {
+      const auto& [cx, cy, h] = receivers[i];
+      const double mx = cx + h * unit(engine), my = cy + h * unit(engine);
+      double range = emission + std::hypot(mx - sx, my - sy);
+      if (trial % 2 == 1 && i == 1 + static_cast<std::size_t>(trial) % 3) range += 0.01 * unit(engine);
+      members.push_back(member(cx, cy, h, range, tau));
+    }
+    const bool empty = certified_empty(members, box);
+    const bool seen = brute_force_explains(members, box);
+    if (trial % 2 == 0) {
+      ASSERT_TRUE(seen) << "trial " << trial;  // S itself explains it
+    }
+    if (seen) {
+      ++explainable;
+      EXPECT_FALSE(empty) << "trial " << trial << ": a source in the box explains the signal";
+    }
+    if (empty) {
+      ++certified;
+      if (!box_test_empty(members, box)) ++thin_gaps;
+    }
+  }
+  EXPECT_GT(explainable, 300);
+  EXPECT_GT(certified, 40);
+  EXPECT_GT(thin_gaps, 20);  // decided only by the relaxation
+}
+
+}  // namespace
+}  // namespace tdoa::search
