@@ -308,6 +308,25 @@ TEST(ReceiverSearch, NarrowingCertifiesFineWidthsInFewNodes) {
   EXPECT_LT(narrowed.nodes, bisected.nodes) << bisected.brief_report();
 }
 
+TEST(ReceiverSearch, GapsBelowTheWidthDoNotSplitASolution) {
+  // Narrowed boxes around one solution need not touch; at this width (2^(1/2 - 15)) this instance
+  // once gave two clusters with the same verified representative, reported as AMBIGUOUS.
+  SimulationOptions options;
+  options.signals = 20;
+  options.seed = 1;
+  const Simulation s = simulate(options);
+  SearchOptions search;
+  search.eps = 1e-9;
+  search.width = std::pow(2.0, 0.5 - 15);
+  search.extent = 2;
+  for (const SearchStrategy strategy : {SearchStrategy::kDefault, SearchStrategy::kPaper}) {
+    search.strategy = strategy;
+    const SearchResult r = search_receivers(s.instance, search);
+    ASSERT_EQ(r.status, SearchStatus::kUnique) << r.brief_report();
+    EXPECT_TRUE(r.clusters[0].representative.verified);
+  }
+}
+
 TEST(ReceiverSearch, IllConditionedReceiversStillEnclosed) {
   SimulationOptions options;
   options.signals = 20;

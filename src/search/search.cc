@@ -69,7 +69,11 @@ std::vector<SearchCluster> make_clusters(const Instance& instance, const search:
                                          const std::vector<Box>& leaves, const SearchResult& result,
                                          bool keep_boxes) {
   std::vector<SearchCluster> clusters;
-  const std::vector<std::vector<int>> groups = search::connected_boxes(leaves, 1e-9 * result.extent);
+  // Boxes closer than the width are one cluster: narrowing (and, at a coarse width, a box that
+  // cannot be excluded beside the solution) leaves gaps below the resolution asked for, and
+  // solutions that close cannot be told apart at that width anyway.
+  const std::vector<std::vector<int>> groups =
+      search::connected_boxes(leaves, std::max(1e-9 * result.extent, result.width));
   for (const std::vector<int>& group : groups) {
     SearchCluster cluster;
     cluster.boxes = static_cast<std::int64_t>(group.size());
