@@ -131,8 +131,10 @@ void linear_relaxation(const Members& members, int member_count, double x_lo, do
 
 // Double precision: clips the box by the half-planes; true if nothing is left, with the three
 // half-planes that exclude it. Only a guide: the certificate re-checks the combination.
+// Otherwise, if `centre` is given, writes there the mean of the clipped polygon's vertices (an
+// offset from the piece's centre): a source that satisfies the relaxation, worth trying exactly.
 template <class Ops>
-bool clip_is_empty(const LinearPiece<Ops, double>& piece, Farkas* farkas) {
+bool clip_is_empty(const LinearPiece<Ops, double>& piece, Farkas* farkas, double* centre = nullptr) {
   constexpr int kMaxVertices = kMaxHalfPlanes + 4;
   double vx[2][kMaxVertices], vy[2][kMaxVertices];
   int label[2][kMaxVertices];  // the half-plane along the edge leaving each vertex
@@ -180,6 +182,11 @@ bool clip_is_empty(const LinearPiece<Ops, double>& piece, Farkas* farkas) {
       }
     }
     cur = next, n = m;
+  }
+  if (centre) {
+    centre[0] = centre[1] = 0;
+    for (int v = 0; v < n; ++v) centre[0] += vx[cur][v], centre[1] += vy[cur][v];
+    centre[0] /= n, centre[1] /= n;
   }
   return false;
 }

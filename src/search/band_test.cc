@@ -57,11 +57,33 @@ double rho_max_of(const SignalData& signal, const std::vector<ReceiverBox>& boxe
   return extent + std::sqrt(focus.cx * focus.cx + focus.cy * focus.cy) + focus.radius;
 }
 
+// Whether an emission time fits every receiver for a source at (x, y). With `central`, distances
+// are taken to the boxes' centres give or take their radii: looser, so that the point found stays
+// central; it seeds representatives. Otherwise to the boxes themselves, the exact condition, which
+// leaves more cells to the cone proofs and so prunes more.
+bool point_explains(int count, const Member<double>* members, double x, double y, bool central) {
+  double latest = -kernel::kInfinity, earliest = kernel::kInfinity;
+  for (int i = 0; i <= count; ++i) {
+    const Member<double>& r = members[i];
+    double near, far;
+    if (central) {
+      const double dx = r.cx - x, dy = r.cy - y;
+      near = std::sqrt(dx * dx + dy * dy) - r.radius;
+      far = near + 2 * r.radius;
+    } else {
+      const double gx = std::max({r.x_lo - x, x - r.x_hi, 0.0}), gy = std::max({r.y_lo - y, y - r.y_hi, 0.0});
+      const double fx = std::max(r.x_hi - x, x - r.x_lo), fy = std::max(r.y_hi - y, y - r.y_lo);
+      near = std::sqrt(gx * gx + gy * gy);
+      far = std::sqrt(fx * fx + fy * fy);
+    }
+    latest = std::max(latest, r.d - r.tau - far);
+    earliest = std::min(earliest, r.d + r.tau - near);
+  }
+  return latest <= earliest;
+}
+
 // A source along direction t that satisfies the exact condition for every receiver: among a few
 // points of the stretch of rho that the focus bands allow, the first where an emission time fits.
-// With `central`, distances are taken to the boxes' centres give or take their radii: looser, so
-// that the point found stays central; it seeds representatives. Otherwise to the boxes themselves,
-// the exact condition, which leaves more cells to the cone proofs and so prunes more.
 bool feasible_point(const Band<double>* bands, int count, const Member<double>* members, double t,
                     double rho_max, double* sx, double* sy, bool central = false) {
   double px, py;
@@ -78,24 +100,7 @@ bool feasible_point(const Band<double>* bands, int count, const Member<double>* 
   for (const double share : {0.5, 0.25, 0.75, 0.0, 1.0}) {
     const double rho = lower + share * (upper - lower);
     const double x = members[0].cx + rho * ex, y = members[0].cy + rho * ey;
-    double latest = -kernel::kInfinity, earliest = kernel::kInfinity;
-    for (int i = 0; i <= count; ++i) {
-      const Member<double>& r = members[i];
-      double near, far;
-      if (central) {
-        const double dx = r.cx - x, dy = r.cy - y;
-        near = std::sqrt(dx * dx + dy * dy) - r.radius;
-        far = near + 2 * r.radius;
-      } else {
-        const double gx = std::max({r.x_lo - x, x - r.x_hi, 0.0}), gy = std::max({r.y_lo - y, y - r.y_hi, 0.0});
-        const double fx = std::max(r.x_hi - x, x - r.x_lo), fy = std::max(r.y_hi - y, y - r.y_lo);
-        near = std::sqrt(gx * gx + gy * gy);
-        far = std::sqrt(fx * fx + fy * fy);
-      }
-      latest = std::max(latest, r.d - r.tau - far);
-      earliest = std::min(earliest, r.d + r.tau - near);
-    }
-    if (latest <= earliest) {
+    if (point_explains(count, members, x, y, central)) {
       *sx = x, *sy = y;
       return true;
     }
@@ -103,14 +108,32 @@ bool feasible_point(const Band<double>* bands, int count, const Member<double>* 
   return false;
 }
 
+// The direction parameter t in [0, 8) of the direction (dx, dy) (not both zero): the inverse of
+// kernel::square_point up to scale.
+double square_parameter(double dx, double dy) {
+  const double scale = std::max(std::abs(dx), std::abs(dy));
+  const double x = dx / scale, y = dy / scale;
+  if (std::abs(dx) >= std::abs(dy)) return dx > 0 ? 1 + y : 4 + (1 - y);  // sides 0, 2
+  return dy > 0 ? 2 + (1 - x) : 6 + (x + 1);                                             // sides 1, 3
+}
+
 // Whether the cone certainly holds no source, in double precision: the bands and the box test
-// (band_kernel.h), and from kLinearFromDepth on the linear relaxation too.
+// (band_kernel.h), and from kLinearFromDepth on the linear relaxation too, which otherwise may
+// leave in *candidate a source that satisfies it (NaN if none).
 bool cone_is_empty(const Band<double>* bands, int count, const Member<double>* members, double t0, double t1,
-                   int depth, double rho_max) {
-  if (depth >= kLinearFromDepth) {
-    return kernel::cone_is_empty_linear<DoubleOps, double>(bands, count, members, members, t0, t1, rho_max);
-  }
-  return kernel::cone_is_empty<DoubleOps, double>(bands, count, members, t0, t1, rho_max);
+                   int depth, double rho_max, double* candidate) {
+  candidate[0] = candidate[1] = std::nan("");
+  double box[4];
+  if (!kernel::cone_sector<DoubleOps, double>(bands, count, members, t0, t1, rho_max, box)) return true;
+  if (kernel::spread_is_empty<DoubleOps, double>(members, count + 1, box[0], box[1], box[2], box[3])) return true;
+  if (depth < kLinearFromDepth) return false;
+  kernel::LinearPiece<DoubleOps, double> piece;
+  kernel::linear_relaxation<DoubleOps, double>(members, count + 1, box[0], box[1], box[2], box[3], &piece);
+  kernel::Farkas farkas;
+  double offset[2];
+  if (kernel::clip_is_empty(piece, &farkas, offset)) return true;
+  candidate[0] = piece.s0x + offset[0], candidate[1] = piece.s0y + offset[1];
+  return false;
 }
 
 }  // namespace
@@ -148,9 +171,18 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
   while (!stack_.empty()) {
     const Cone cone = stack_.back();
     stack_.pop_back();
-    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, rho_max)) {
+    double candidate[2];
+    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, rho_max, candidate)) {
       empty_leaves_.push_back(cone);
       continue;
+    }
+    // The relaxation's own solution first (within the extent, like every source): it often
+    // explains the signal where the rays miss, which spares splitting the cone.
+    const double dx = candidate[0] - m[0].cx, dy = candidate[1] - m[0].cy;
+    if ((dx != 0 || dy != 0) && dx * dx + dy * dy <= rho_max * rho_max &&
+        point_explains(count, m, candidate[0], candidate[1], false)) {
+      *witness = square_parameter(dx, dy);
+      return Verdict::kFeasible;
     }
     const double middle = 0.5 * (cone.t0 + cone.t1);
     if (feasible_point(b, count, m, middle, rho_max, &x, &y)) {
@@ -185,8 +217,9 @@ RegionVerdict BandTester::source_region(const SignalData& signal, const std::vec
     const Cone cone = stack_.back();
     stack_.pop_back();
     double box[4];
+    double candidate[2];
     if (!kernel::cone_sector<DoubleOps, double>(b, count, m, cone.t0, cone.t1, rho_max, box) ||
-        cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, rho_max)) {
+        cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, rho_max, candidate)) {
       empty_leaves_.push_back(cone);
       continue;
     }
