@@ -10,11 +10,11 @@
 // near_i and far_i the least and greatest distance from S to B_i. Bounds linear in delta:
 //   - near_i(S) >= n . S - max over B_i of n . M for every unit vector n; n points from the point
 //     of B_i nearest to S0 towards S0, which makes it exact at S0;
-//   - far_i(S) is the distance to one corner c of B_i while the box of sources stays on one side
-//     of B_i's middle in each axis, and |S - c| <= rho0 + u . delta + H^2 / (2 rho0) with
-//     rho0 = |S0 - c| and u its gradient (squares compared); otherwise the disc around B_i's
-//     centre replaces the corner (plus its radius), and a corner closer than H / 2 takes the
-//     Lipschitz bound rho0 + H.
+//   - far_i(S) = |(X, Y)|, X = S.x - c_x for the end c_x of B_i farther from S: affine in S while
+//     the box of sources stays on one side of B_i's middle in x, else bounded by its largest
+//     value there (likewise Y); for that vector V, |V| <= |V0| + (V0 / |V0|) . (V - V0) +
+//     |V - V0|^2 / (2 |V0|) (squares compared), and a V0 shorter than H / 2 takes the Lipschitz
+//     bound |V0| + |V - V0| instead.
 // Eliminating w, every ordered pair (i, l) leaves the half-plane
 //     (n_i - u_l) . delta <= d_i - d_l + 2 tau + far0_l - near0_i
 // (far0, near0 the constant terms). The relaxation is empty when these leave nothing of the box.
@@ -97,25 +97,30 @@ void linear_relaxation(const Members& members, int member_count, double x_lo, do
     } else {
       near_x[i] = zero, near_y[i] = zero, near0[i] = zero;
     }
-    // Far: the farthest corner is fixed while the piece stays on one side of the box's middle in
-    // each axis; then far is the distance to that corner. Otherwise the disc around the centre.
-    auto farthest = [&](const NT& lo, const NT& hi, double s0, const NT& h, NT* corner) {
-      if (Ops::upper(hi) == Ops::lower(lo)) return *corner = lo, true;
-      if (Ops::certainly_less(2 * (NT(s0) + h), lo + hi)) return *corner = hi, true;  // piece below the middle
-      if (Ops::certainly_less(lo + hi, 2 * (NT(s0) - h))) return *corner = lo, true;
-      return false;
+    // Far: far(S) = |(X, Y)| with X = S.x - c_x for the box's end c_x farther from S. While the
+    // piece stays on one side of the box's middle in x, c_x is fixed and X affine; otherwise |X|
+    // is at most its largest value over the piece, a constant (and likewise in y). For the
+    // vector V of these, |V| <= |V0| + (V0 / |V0|) . (V - V0) + |V - V0|^2 / (2 |V0|).
+    auto axis = [&](const NT& lo, const NT& hi, double s0, const NT& h, NT* value, bool* affine) {
+      if (Ops::upper(hi) == Ops::lower(lo) || Ops::certainly_less(2 * (NT(s0) + h), lo + hi)) {
+        return *value = NT(s0) - hi, *affine = true, void();  // a point, or the piece below the middle
+      }
+      if (Ops::certainly_less(lo + hi, 2 * (NT(s0) - h))) return *value = NT(s0) - lo, *affine = true, void();
+      const NT offset = NT(s0) - (lo + hi) / 2;
+      *value = Ops::max(offset, -offset) + h + (hi - lo) / 2, *affine = false;
     };
-    NT corner_x = zero, corner_y = zero, extra = zero;
-    if (!farthest(m.x_lo, m.x_hi, s0x, hx, &corner_x) || !farthest(m.y_lo, m.y_hi, s0y, hy, &corner_y)) {
-      corner_x = m.cx, corner_y = m.cy, extra = m.radius;
-    }
-    const NT dx = NT(s0x) - corner_x, dy = NT(s0y) - corner_y;
-    const NT rho0 = Ops::sqrt(dx * dx + dy * dy);
-    // The curvature term beats the Lipschitz bound only when the corner is not too close.
+    NT wx, wy;  // V0
+    bool affine_x, affine_y;
+    axis(m.x_lo, m.x_hi, s0x, hx, &wx, &affine_x);
+    axis(m.y_lo, m.y_hi, s0y, hy, &wy, &affine_y);
+    const NT moved = (affine_x ? hx * hx : zero) + (affine_y ? hy * hy : zero);  // bounds |V - V0|^2
+    const NT rho0 = Ops::sqrt(wx * wx + wy * wy);
+    // The curvature term beats the Lipschitz bound only when V0 is not too short.
     if (Ops::certainly_less(reach, 2 * rho0)) {
-      far_x[i] = dx / rho0, far_y[i] = dy / rho0, far0[i] = rho0 + squared_reach / (2 * rho0) + extra;
+      far_x[i] = affine_x ? wx / rho0 : zero, far_y[i] = affine_y ? wy / rho0 : zero;
+      far0[i] = rho0 + moved / (2 * rho0);
     } else {
-      far_x[i] = zero, far_y[i] = zero, far0[i] = rho0 + reach + extra;
+      far_x[i] = zero, far_y[i] = zero, far0[i] = rho0 + Ops::sqrt(moved);
     }
   }
   for (int i = 0; i < k; ++i) {
