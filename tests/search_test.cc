@@ -284,17 +284,27 @@ TEST(Narrowing, KeepsTheTruthAndShrinksCellsAroundIt) {
   EXPECT_EQ(narrow(c, &lo, &hi), search::Narrowing::kEmpty);
 }
 
-// With narrowing, exact data are certified at a width far below the cell sizes bisection alone
-// can reach within the same node budget.
-TEST(ReceiverSearch, NarrowingCertifiesFineWidthsInFewNodes) {
+// The unit-disc setup with 20 signals and exact times, and a search of it at `width`.
+Simulation twenty_signals(std::uint64_t seed) {
   SimulationOptions options;
   options.signals = 20;
-  options.seed = 20000;
-  const Simulation s = simulate(options);
+  options.seed = seed;
+  return simulate(options);
+}
+
+SearchOptions exact_search(double width) {
   SearchOptions search;
   search.eps = 1e-9;
-  search.width = 1e-7;
+  search.width = width;
   search.extent = 2;
+  return search;
+}
+
+// With narrowing, exact data are certified at a fine width in fewer nodes than bisection alone
+// needs with the same cell test.
+TEST(ReceiverSearch, NarrowingCertifiesFineWidthsInFewNodes) {
+  const Simulation s = twenty_signals(20000);
+  SearchOptions search = exact_search(1e-7);
   search.max_nodes = 60000;
   search.keep_boxes = true;
   const SearchResult narrowed = search_receivers(s.instance, search);
@@ -302,7 +312,6 @@ TEST(ReceiverSearch, NarrowingCertifiesFineWidthsInFewNodes) {
   EXPECT_TRUE(encloses(narrowed, truth_coordinates(s.truth)));
   EXPECT_TRUE(narrowed.clusters[0].representative.verified);
   EXPECT_LE((narrowed.clusters[0].hull.upper - narrowed.clusters[0].hull.lower).maxCoeff(), 2e-7);
-  // Bisection alone, with the same cell test, needs more nodes (or runs out of them).
   search.narrow = false;
   const SearchResult bisected = search_receivers(s.instance, search);
   EXPECT_LT(narrowed.nodes, bisected.nodes) << bisected.brief_report();
@@ -311,14 +320,8 @@ TEST(ReceiverSearch, NarrowingCertifiesFineWidthsInFewNodes) {
 TEST(ReceiverSearch, GapsBelowTheWidthDoNotSplitASolution) {
   // Narrowed boxes around one solution need not touch; at this width (2^(1/2 - 15)) this instance
   // once gave two clusters with the same verified representative, reported as AMBIGUOUS.
-  SimulationOptions options;
-  options.signals = 20;
-  options.seed = 1;
-  const Simulation s = simulate(options);
-  SearchOptions search;
-  search.eps = 1e-9;
-  search.width = std::pow(2.0, 0.5 - 15);
-  search.extent = 2;
+  const Simulation s = twenty_signals(1);
+  SearchOptions search = exact_search(std::pow(2.0, 0.5 - 15));
   for (const SearchStrategy strategy : {SearchStrategy::kDefault, SearchStrategy::kPaper}) {
     search.strategy = strategy;
     const SearchResult r = search_receivers(s.instance, search);
