@@ -317,6 +317,23 @@ TEST(ReceiverSearch, NarrowingCertifiesFineWidthsInFewNodes) {
   EXPECT_LT(narrowed.nodes, bisected.nodes) << bisected.brief_report();
 }
 
+TEST(ReceiverSearch, VerifiedRepresentativesKeepTheirSourcesWithinTheExtent) {
+  // Refinement from a box of this cluster once pushed a source to 3e14, where every distance is
+  // rounded to 1/16 and the residuals cancelled: it was reported as verified.
+  const Simulation s = twenty_signals(20000);
+  SearchOptions search = exact_search(1e-7);
+  search.narrow = false;
+  const SearchResult r = search_receivers(s.instance, search);
+  ASSERT_FALSE(r.clusters.empty()) << r.brief_report();
+  for (const SearchCluster& cluster : r.clusters) {
+    const Configuration& c = cluster.representative.configuration;
+    EXPECT_LE(c.sources.colwise().norm().maxCoeff(), 2 * (1 + 1e-9) + r.width);
+    if (cluster.representative.verified) {
+      EXPECT_TRUE(verify_configuration(s.instance, c, r.eps).pass);
+    }
+  }
+}
+
 TEST(ReceiverSearch, GapsBelowTheWidthDoNotSplitASolution) {
   // Narrowed boxes around one solution need not touch; at this width (2^(1/2 - 15)) this instance
   // once gave two clusters with the same verified representative, reported as AMBIGUOUS.

@@ -13,7 +13,7 @@ TEST(Verify, ExactTruthPassesAtRoundingLevel) {
   const VerifyReport report = verify_configuration(s.instance, s.truth, 1e-12);
   EXPECT_TRUE(report.pass);
   EXPECT_EQ(report.entries_checked, 4 * 20);
-  EXPECT_LT(report.max_residual, 1e-14);
+  EXPECT_LT(report.max_residual, 1e-13);  // rounding bound included
 }
 
 TEST(Verify, FindsTheWorstEntryAndCountsViolations) {
@@ -28,6 +28,20 @@ TEST(Verify, FindsTheWorstEntryAndCountsViolations) {
   EXPECT_NEAR(report.max_residual, 0.01, 1e-12);
   EXPECT_NEAR(entry_residual(s.instance, s.truth, 3, 9), -0.002, 1e-12);
   EXPECT_TRUE(verify_configuration(s.instance, s.truth, 0.0100001).pass);
+}
+
+TEST(Verify, CoordinatesTooLargeToResolveEpsNeverPass) {
+  // The truth moved 1e12 away, times and emissions with it: exact in real arithmetic, but in
+  // double every distance is rounded to about 1e-4, so no residual of 1e-9 can be confirmed.
+  Simulation s = simulate({});
+  Configuration far = s.truth;
+  far.receivers.colwise() += Eigen::Vector2d(1e12, 0);
+  far.sources.colwise() += Eigen::Vector2d(1e12, 0);
+  const VerifyReport report = verify_configuration(s.instance, far, 1e-9);
+  EXPECT_FALSE(report.pass);
+  EXPECT_GT(report.max_residual, 1e-9);
+  // At ordinary scales the rounding bound is negligible.
+  EXPECT_TRUE(verify_configuration(s.instance, s.truth, 1e-13).pass);
 }
 
 TEST(Verify, IgnoresEntriesNotHeard) {

@@ -9,7 +9,9 @@ namespace tdoa {
 
 struct VerifyReport {
   bool pass = false;         // every heard entry within eps
-  double max_residual = 0;   // max |t_ij - u_j - |M_i - S_j|/c|, time units
+  // max |t_ij - u_j - |M_i - S_j|/c| plus a bound on the rounding of its computation (a few ulps
+  // of the magnitudes involved), time units: an upper bound on the true residual.
+  double max_residual = 0;
   int worst_receiver = -1;   // where max_residual occurs (-1: nothing heard)
   int worst_signal = -1;
   int entries_checked = 0;
@@ -17,7 +19,8 @@ struct VerifyReport {
 };
 
 // Checks |t_ij - u_j - |M_i - S_j| / c| <= eps for every heard entry, with c the instance's
-// speed per time unit. In TOA mode the emission times are known to be zero (the times are times
+// speed per time unit, counting the rounding of the computation against the residual (so that
+// huge coordinates, where distances lose their fractional digits, cannot pass by cancellation). In TOA mode the emission times are known to be zero (the times are times
 // of flight) and the configuration's emission times are ignored. The configuration must match
 // the instance's counts and dimension (std::invalid_argument otherwise).
 VerifyReport verify_configuration(const Instance& instance, const Configuration& configuration,

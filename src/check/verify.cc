@@ -1,6 +1,7 @@
 #include <tdoa/verify.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace tdoa {
@@ -14,14 +15,22 @@ double entry_residual(const Instance& instance, const Configuration& configurati
 
 namespace {
 
-// The worst |residual(i, j)| over heard entries, and how many exceed eps.
+// What a computed residual may be off by: a few units in the last place of every magnitude that
+// entered it (coordinates, distance, times). Negligible at ordinary scales (1e-15 on the unit
+// disc), it keeps a configuration with a source 1e14 away, where every distance is rounded to
+// 1/16, from passing on residuals that cancel by luck.
+double rounding_bound(double magnitude) { return 8 * std::numeric_limits<double>::epsilon() * magnitude; }
+
+// The worst |residual(i, j)| plus its rounding bound over heard entries, and how many exceed eps.
+// residual_of returns the signed residual and writes the magnitude behind it.
 template <typename Residual>
 VerifyReport check_entries(const Instance& instance, double eps, Residual residual_of) {
   VerifyReport report;
   for (int j = 0; j < instance.num_signals(); ++j) {
     for (int i = 0; i < instance.num_receivers(); ++i) {
       if (!instance.heard(i, j)) continue;
-      const double residual = std::abs(residual_of(i, j));
+      double magnitude = 0;
+      const double residual = std::abs(residual_of(i, j, &magnitude)) + rounding_bound(magnitude);
       ++report.entries_checked;
       // A NaN residual (non-finite coordinates) is a violation, never a pass.
       if (!(residual <= eps)) ++report.violations;
@@ -46,8 +55,14 @@ VerifyReport verify_configuration(const Instance& instance, const Configuration&
     throw std::invalid_argument("verify_configuration: the configuration does not match the instance's "
                                 "dimension, receivers and signals");
   }
-  return check_entries(instance, eps,
-                       [&](int i, int j) { return entry_residual(instance, configuration, i, j); });
+  const double c = instance.speed_per_time_unit();
+  return check_entries(instance, eps, [&](int i, int j, double* magnitude) {
+    const double emission = instance.mode == Mode::kToa ? 0.0 : configuration.emission_times(j);
+    const double distance = (configuration.receivers.col(i) - configuration.sources.col(j)).norm();
+    *magnitude = std::abs(instance.times(i, j)) + std::abs(emission) +
+                 (configuration.receivers.col(i).norm() + configuration.sources.col(j).norm() + distance) / c;
+    return entry_residual(instance, configuration, i, j);
+  });
 }
 
 VerifyReport verify_far_field(const Instance& instance, const Eigen::MatrixXd& receivers,
@@ -59,7 +74,9 @@ VerifyReport verify_far_field(const Instance& instance, const Eigen::MatrixXd& r
                                 "receivers and signals");
   }
   const double c = instance.speed_per_time_unit();
-  return check_entries(instance, eps, [&](int i, int j) {
+  return check_entries(instance, eps, [&](int i, int j, double* magnitude) {
+    *magnitude = std::abs(instance.times(i, j)) +
+                 (receivers.col(i).norm() * model.directions.col(j).norm() + std::abs(model.offsets(j))) / c;
     return instance.times(i, j) - (receivers.col(i).dot(model.directions.col(j)) + model.offsets(j)) / c;
   });
 }

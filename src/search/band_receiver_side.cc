@@ -275,6 +275,9 @@ Configuration BandReceiverSide::start(const Box& box) const {
     double best_cost = std::numeric_limits<double>::infinity();
     for (Eigen::Vector2d s : starts) {
       const double cost = fit_source(signal, start.receivers, &s);
+      // A fit that leaves the extent (towards a far-field fit, say) is not a source the search
+      // allows.
+      if (s.norm() > problem_.extent) continue;
       if (cost < best_cost) best_cost = cost, x = s.x(), y = s.y();
     }
     start.sources(0, j) = x;

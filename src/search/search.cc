@@ -98,7 +98,12 @@ std::vector<SearchCluster> make_clusters(const Instance& instance, const search:
     Configuration refined = start;
     refine_configuration(instance, &refined);
     const Eigen::VectorXd x = side.coordinates(refined);
-    const bool inside = x.allFinite() && ((x - cluster.hull.lower).array() >= -result.width).all() &&
+    // Sources too must stay where the search looked for them: within the extent of receiver 1
+    // (the origin of the gauge frame); refinement can otherwise push one out towards infinity.
+    const bool sources_inside =
+        refined.sources.size() == 0 ||
+        refined.sources.colwise().norm().maxCoeff() <= result.extent * (1 + 1e-9) + result.width;
+    const bool inside = x.allFinite() && sources_inside && ((x - cluster.hull.lower).array() >= -result.width).all() &&
                         ((cluster.hull.upper - x).array() >= -result.width).all();
     const Configuration& chosen = inside ? refined : start;
     const VerifyReport report = verify_configuration(instance, chosen, result.eps);
