@@ -29,7 +29,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 
 namespace tdoa::search::kernel {
 
@@ -210,10 +209,11 @@ bool farkas_excludes(const LinearPiece<Ops, NT>& piece, const Farkas& f) {
   return Ops::certainly_less(total, Ops::from(0));
 }
 
-// Whether the cone of directions [t0, t1] holds no source: the bands leave nothing, the box test
-// of all receivers on the sector they leave fails, or the linear relaxation over that sector is
-// empty. `guide` are the members in double precision, which find the half-planes to combine; in
-// interval arithmetic their combination is then re-checked with `members`.
+// The certificate's test of one cone (band_certificate.cc; the fast test in band_test.cc composes
+// the same steps in double): the bands leave nothing, the box test of all receivers on the sector
+// they leave fails, or the linear relaxation over that sector is empty for certain. `guide` are
+// the members in double precision, which find the three half-planes to combine; their
+// combination is then re-checked with the interval `members`.
 template <class Ops, class NT, class Bands, class Members>
 bool cone_is_empty_linear(const Bands& bands, int count, const Members& members, const Member<double>* guide,
                           double t0, double t1, double rho_max) {
@@ -224,13 +224,9 @@ bool cone_is_empty_linear(const Bands& bands, int count, const Members& members,
   linear_relaxation<DoubleOps, double>(guide, count + 1, box[0], box[1], box[2], box[3], &guess);
   Farkas farkas;
   if (!clip_is_empty(guess, &farkas)) return false;
-  if constexpr (std::is_same_v<NT, double>) {
-    return true;
-  } else {
-    LinearPiece<Ops, NT> piece;
-    linear_relaxation<Ops, NT>(members, count + 1, box[0], box[1], box[2], box[3], &piece);
-    return farkas_excludes(piece, farkas);
-  }
+  LinearPiece<Ops, NT> piece;
+  linear_relaxation<Ops, NT>(members, count + 1, box[0], box[1], box[2], box[3], &piece);
+  return farkas_excludes(piece, farkas);
 }
 
 }  // namespace tdoa::search::kernel

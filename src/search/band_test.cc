@@ -119,11 +119,11 @@ double square_parameter(double dx, double dy) {
 
 // Whether the cone certainly holds no source, in double precision: the bands and the box test
 // (band_kernel.h), and from kLinearFromDepth on the linear relaxation too, which otherwise may
-// leave in *candidate a source that satisfies it (NaN if none).
+// leave in *candidate a source that satisfies it (NaN if none). Writes the sector's bounding box
+// to `box` when the bands leave one.
 bool cone_is_empty(const Band<double>* bands, int count, const Member<double>* members, double t0, double t1,
-                   int depth, double rho_max, double* candidate) {
+                   int depth, double rho_max, double* box, double* candidate) {
   candidate[0] = candidate[1] = std::nan("");
-  double box[4];
   if (!kernel::cone_sector<DoubleOps, double>(bands, count, members, t0, t1, rho_max, box)) return true;
   if (kernel::spread_is_empty<DoubleOps, double>(members, count + 1, box[0], box[1], box[2], box[3])) return true;
   if (depth < kLinearFromDepth) return false;
@@ -172,7 +172,8 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
     const Cone cone = stack_.back();
     stack_.pop_back();
     double candidate[2];
-    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, rho_max, candidate)) {
+    double box[4];
+    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, rho_max, box, candidate)) {
       empty_leaves_.push_back(cone);
       continue;
     }
@@ -218,8 +219,7 @@ RegionVerdict BandTester::source_region(const SignalData& signal, const std::vec
     stack_.pop_back();
     double box[4];
     double candidate[2];
-    if (!kernel::cone_sector<DoubleOps, double>(b, count, m, cone.t0, cone.t1, rho_max, box) ||
-        cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, rho_max, candidate)) {
+    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, rho_max, box, candidate)) {
       empty_leaves_.push_back(cone);
       continue;
     }
