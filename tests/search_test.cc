@@ -378,6 +378,23 @@ TEST(ReceiverSearch, UniqueAndVerifiedOnTheBundledExample) {
   EXPECT_LE(result.clusters[0].representative.max_residual, 1e-9);
 }
 
+TEST(ReceiverSearch, CountsTheMostOpenCells) {
+  const Instance instance = read_instance(std::string(TDOA_DATA_DIR) + "/unit-disc.csv");
+  SearchOptions options;
+  options.width = 1e-3;
+  options.threads = 1;
+  const SearchResult depth_first = search_receivers(instance, options);
+  // One thread, depth-first: the siblings pending along the path, at most two per level.
+  EXPECT_GE(depth_first.max_open, 2);
+  EXPECT_LE(depth_first.max_open, 2 * 64);
+  EXPECT_LT(depth_first.max_open, depth_first.nodes);
+  options.strategy = SearchStrategy::kPaper;
+  const SearchResult breadth_first = search_receivers(instance, options);
+  // A whole level: the root's 2^5 children at least.
+  EXPECT_GE(breadth_first.max_open, 32);
+  EXPECT_LT(breadth_first.max_open, breadth_first.nodes);
+}
+
 TEST(ReceiverSearch, UnderDeterminedIsNeverUnique) {
   SimulationOptions options;
   options.signals = 4;

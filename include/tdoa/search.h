@@ -93,7 +93,7 @@ struct SearchResult {
   std::vector<Box> open;                     // INCOMPLETE: cells not yet decided
   std::int64_t nodes = 0;
   std::int64_t uncertified = 0;              // double said empty, intervals could not confirm: kept
-  std::int64_t max_open = 0;
+  std::int64_t max_open = 0;                 // most cells created and not yet decided at one time
   double seconds = 0;
   int threads = 1;
 

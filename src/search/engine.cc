@@ -74,6 +74,7 @@ class Engine {
   // One node of either strategy: true if the cell is to be split, false if it is settled (pruned,
   // kept as a solution box, or left open because the search is stopping).
   bool visit(Cell& cell, ThreadState& state) {
+    open_now_.fetch_sub(1, std::memory_order_relaxed);
     if (should_stop(state)) {
       state.open.push_back(box_of(cell));
       return false;
@@ -93,6 +94,7 @@ class Engine {
   // Default strategy: depth-first, bisecting the widest coordinate.
   void depth_first(Cell cell) {
     if (!visit(cell, states_.local())) return;
+    note_open(open_now_.fetch_add(2, std::memory_order_relaxed) + 2);
     std::size_t axis = 0;
     for (std::size_t k = 1; k < cell.lo.size(); ++k) {
       if (cell.hi[k] - cell.lo[k] > cell.hi[axis] - cell.lo[axis]) axis = k;
@@ -115,7 +117,8 @@ class Engine {
   void breadth_first(Cell root) {
     std::vector<Cell> level{std::move(root)};
     while (!level.empty()) {
-      max_open_ = std::max<std::int64_t>(max_open_, static_cast<std::int64_t>(level.size()));
+      open_now_.store(static_cast<std::int64_t>(level.size()));
+      note_open(static_cast<std::int64_t>(level.size()));
       boxes_kept_.store(static_cast<std::int64_t>(level.size()) + leaves_so_far());
       std::vector<std::vector<Cell>> children(level.size());
       tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t index) {
@@ -145,6 +148,14 @@ class Engine {
     }
   }
 
+  // The most cells created and not yet visited at one time (depth-first: the pending siblings
+  // on every thread's path; breadth-first: a whole level).
+  void note_open(std::int64_t count) {
+    std::int64_t seen = max_open_.load(std::memory_order_relaxed);
+    while (count > seen && !max_open_.compare_exchange_weak(seen, count, std::memory_order_relaxed)) {
+    }
+  }
+
   std::int64_t leaves_so_far() {
     std::int64_t count = 0;
     for (const ThreadState& state : states_) count += static_cast<std::int64_t>(state.leaves.size());
@@ -161,7 +172,7 @@ class Engine {
     }
     std::sort(result.leaves.begin(), result.leaves.end(), lexicographically_less);
     std::sort(result.open.begin(), result.open.end(), lexicographically_less);
-    result.max_open = max_open_;
+    result.max_open = max_open_.load();
     result.stopped = stop_.load();
     return result;
   }
@@ -178,7 +189,8 @@ class Engine {
   std::atomic<std::int64_t> boxes_kept_{0};
   std::atomic<double> last_report_{0};
   std::mutex report_mutex_;
-  std::int64_t max_open_ = 0;
+  std::atomic<std::int64_t> open_now_{1};  // the root
+  std::atomic<std::int64_t> max_open_{1};
   tbb::enumerable_thread_specific<ThreadState> states_;
 };
 
