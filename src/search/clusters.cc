@@ -58,37 +58,72 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
   cell = cell.cwiseMax(Eigen::VectorXd::Constant(dims, 1e-300));
 
   if (dims <= kMaxGridDims) {
-    std::unordered_map<std::uint64_t, std::vector<int>> grid;
-    std::vector<std::int64_t> keys(static_cast<std::size_t>(count) * static_cast<std::size_t>(dims));
+    // Buckets, then neighbouring buckets pairwise: a bucket is looked up 3^d / 2 times instead of
+    // every box doing so, and a pair of buckets already known to lie in one component is skipped
+    // without comparing their boxes (millions of boxes pave a solution set with noisy data).
+    struct Bucket {
+      std::vector<std::int64_t> key;
+      std::vector<int> members;
+      int whole = -1;  // a member whose component holds every member, if one does
+    };
+    std::vector<Bucket> buckets;
+    std::unordered_map<std::uint64_t, std::vector<int>> index;  // hash -> buckets with that hash
+    std::vector<std::int64_t> key(static_cast<std::size_t>(dims));
     for (int i = 0; i < count; ++i) {
-      std::int64_t* key = &keys[static_cast<std::size_t>(i) * static_cast<std::size_t>(dims)];
       for (int k = 0; k < dims; ++k) {
-        key[k] = static_cast<std::int64_t>(std::floor((boxes[static_cast<std::size_t>(i)].lower(k) - origin(k)) / cell(k)));
+        key[static_cast<std::size_t>(k)] =
+            static_cast<std::int64_t>(std::floor((boxes[static_cast<std::size_t>(i)].lower(k) - origin(k)) / cell(k)));
       }
-      grid[bucket_hash(key, dims)].push_back(i);
+      std::vector<int>& slots = index[bucket_hash(key.data(), dims)];
+      int found = -1;
+      for (const int b : slots) {
+        if (buckets[static_cast<std::size_t>(b)].key == key) found = b;
+      }
+      if (found < 0) {
+        found = static_cast<int>(buckets.size());
+        buckets.push_back({key, {}, -1});
+        slots.push_back(found);
+      }
+      buckets[static_cast<std::size_t>(found)].members.push_back(i);
+    }
+    const auto join = [&](const std::vector<int>& a, const std::vector<int>& b, bool same) {
+      for (std::size_t p = 0; p < a.size(); ++p) {
+        for (std::size_t q = same ? p + 1 : 0; q < b.size(); ++q) {
+          if (find(parent, a[p]) != find(parent, b[q]) &&
+              touching(boxes[static_cast<std::size_t>(a[p])], boxes[static_cast<std::size_t>(b[q])], tolerance)) {
+            unite(parent, a[p], b[q]);
+          }
+        }
+      }
+    };
+    for (Bucket& bucket : buckets) {
+      join(bucket.members, bucket.members, true);
+      const int root = find(parent, bucket.members[0]);
+      bool whole = true;
+      for (const int i : bucket.members) whole = whole && find(parent, i) == root;
+      if (whole) bucket.whole = bucket.members[0];
     }
     int offsets = 1;
     for (int k = 0; k < dims; ++k) offsets *= 3;
     std::vector<std::int64_t> probe(static_cast<std::size_t>(dims));
-    for (int i = 0; i < count; ++i) {
-      const std::int64_t* key = &keys[static_cast<std::size_t>(i) * static_cast<std::size_t>(dims)];
-      // Only offsets whose first non-zero digit is +1 (and the cell itself): each pair of
-      // neighbouring cells is then visited from exactly one side.
+    for (const Bucket& bucket : buckets) {
+      // Only offsets whose first non-zero digit is +1: each pair of neighbouring buckets is then
+      // visited from exactly one side.
       for (int code = 0; code < offsets; ++code) {
         int rest = code, first = 0;
         for (int k = 0; k < dims; ++k, rest /= 3) {
           const int offset = rest % 3 - 1;
-          probe[static_cast<std::size_t>(k)] = key[k] + offset;
+          probe[static_cast<std::size_t>(k)] = bucket.key[static_cast<std::size_t>(k)] + offset;
           if (first == 0) first = offset;
         }
-        if (first < 0) continue;
-        const auto it = grid.find(bucket_hash(probe.data(), dims));
-        if (it == grid.end()) continue;
-        for (const int j : it->second) {
-          if ((first > 0 || j > i) && find(parent, i) != find(parent, j) &&
-              touching(boxes[static_cast<std::size_t>(i)], boxes[static_cast<std::size_t>(j)], tolerance)) {
-            unite(parent, i, j);
-          }
+        if (first <= 0) continue;
+        const auto it = index.find(bucket_hash(probe.data(), dims));
+        if (it == index.end()) continue;
+        for (const int b : it->second) {
+          const Bucket& other = buckets[static_cast<std::size_t>(b)];
+          if (other.key != probe) continue;
+          if (bucket.whole >= 0 && other.whole >= 0 && find(parent, bucket.whole) == find(parent, other.whole)) continue;
+          join(bucket.members, other.members, false);
         }
       }
     }
