@@ -347,6 +347,60 @@ TEST(ReceiverSearch, GapsBelowTheWidthDoNotSplitASolution) {
   }
 }
 
+// The protocol's instance with m signals, run `run` (4 receivers in the unit disc, exact times).
+Simulation protocol_instance(int m, int run) {
+  SimulationOptions options;
+  options.signals = m;
+  options.seed = static_cast<std::uint64_t>(m) * 1000 + static_cast<std::uint64_t>(run);
+  return simulate(options);
+}
+
+// At width 1e-3 this instance leaves four clusters beside the solution that no box of that width
+// excludes and whose representatives fail; searched again at finer widths they vanish.
+TEST(ReceiverSearch, UnverifiedClustersAreSearchedAgainAndExcluded) {
+  const Simulation s = protocol_instance(5, 4);
+  SearchOptions search = exact_search(1e-3);
+  search.keep_boxes = true;
+  search.resolve = false;
+  const SearchResult coarse = search_receivers(s.instance, search);
+  ASSERT_EQ(coarse.status, SearchStatus::kAmbiguous) << coarse.brief_report();
+  int unverified = 0;
+  for (const SearchCluster& cluster : coarse.clusters) unverified += cluster.representative.verified ? 0 : 1;
+  EXPECT_GE(unverified, 2);
+
+  search.resolve = true;
+  const SearchResult resolved = search_receivers(s.instance, search);
+  ASSERT_EQ(resolved.status, SearchStatus::kUnique) << resolved.brief_report();
+  EXPECT_TRUE(resolved.clusters[0].representative.verified);
+  EXPECT_TRUE(encloses(resolved, truth_coordinates(s.truth)));
+  EXPECT_GT(resolved.nodes, coarse.nodes);
+  EXPECT_NE(resolved.message.find("excluded"), std::string::npos) << resolved.message;
+  // The boxes are the cluster's, every one within the width asked for.
+  ASSERT_EQ(static_cast<std::int64_t>(resolved.boxes.size()), resolved.clusters[0].boxes);
+  ASSERT_EQ(resolved.clusters[0].representative.boxes.size(), resolved.boxes.size());
+  for (const Box& box : resolved.boxes) EXPECT_LE(0.5 * (box.upper - box.lower).maxCoeff(), 1e-3);
+
+  // The paper's Algorithm 1 reports what it finds as it is.
+  search.strategy = SearchStrategy::kPaper;
+  const SearchResult paper = search_receivers(s.instance, search);
+  EXPECT_EQ(paper.message.find("searched again"), std::string::npos) << paper.message;
+}
+
+// Two distinct verified solutions are a real ambiguity: searching again leaves both.
+TEST(ReceiverSearch, VerifiedClustersAreKeptWhenSearchingAgain) {
+  const Simulation s = protocol_instance(5, 1);
+  SearchOptions search = exact_search(1e-3);
+  search.keep_boxes = true;
+  const SearchResult r = search_receivers(s.instance, search);
+  ASSERT_EQ(r.status, SearchStatus::kAmbiguous) << r.brief_report();
+  ASSERT_EQ(r.clusters.size(), 2u) << r.brief_report();
+  for (const SearchCluster& cluster : r.clusters) {
+    EXPECT_TRUE(cluster.representative.verified);
+    EXPECT_TRUE(verify_configuration(s.instance, cluster.representative.configuration, r.eps).pass);
+  }
+  EXPECT_TRUE(encloses(r, truth_coordinates(s.truth)));
+}
+
 TEST(ReceiverSearch, IllConditionedReceiversStillEnclosed) {
   SimulationOptions options;
   options.signals = 20;

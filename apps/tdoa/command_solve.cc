@@ -30,6 +30,7 @@ struct SolveArguments {
   int threads = 0;
   std::string strategy = "default";
   bool no_narrow = false;
+  bool no_resolve = false;
   std::string side = "auto";
   bool toa = false;
   std::string out;
@@ -108,6 +109,9 @@ Run add_solve_command(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "receivers", "senders"}))->capture_default_str();
   command->add_flag("--no-narrow", a->no_narrow,
                    "Default strategy: bisection only, without narrowing cells by interval Newton steps");
+  command->add_flag("--no-resolve", a->no_resolve,
+                   "Default strategy: report clusters whose representative fails as the search at --width "
+                   "leaves them, without searching their boxes again at finer widths");
   command->add_flag("--toa", a->toa, "Known emission times: the times are times of flight (as '# mode: toa')");
   command->add_option("-o,--out", a->out, "Write the result (JSON) here");
   command->add_flag("--boxes", a->boxes, "Include every solution box in the result file");
@@ -134,6 +138,7 @@ Run add_solve_command(CLI::App& app) {
     options.threads = a->threads;
     options.strategy = a->strategy == "paper" ? SearchStrategy::kPaper : SearchStrategy::kDefault;
     options.narrow = !a->no_narrow;
+    options.resolve = !a->no_resolve;
     options.max_seconds = a->max_seconds;
     options.max_nodes = a->max_nodes;
     options.max_memory = static_cast<std::int64_t>(a->max_memory_mb * 1024 * 1024);

@@ -60,6 +60,10 @@ struct SearchOptions {
   // Default strategy, TDOA receiver side: narrow cells by certified interval Newton steps before
   // splitting them (off: bisection alone, to measure what narrowing gains).
   bool narrow = true;
+  // Default strategy: search the boxes of clusters whose representative fails at eps again at 8
+  // and 64 times finer widths (within the search's own node count), so that clusters only a
+  // coarse width left standing are excluded. Off: clusters as the search at `width` leaves them.
+  bool resolve = true;
   double max_seconds = std::numeric_limits<double>::infinity();
   std::int64_t max_nodes = 0;            // 0: no limit
   std::int64_t max_memory = 4LL << 30;   // bytes for boxes kept (solutions and open cells)
@@ -89,7 +93,7 @@ struct SearchResult {
   bool extent_defaulted = false;
   int degrees_of_freedom = 0;                // unknowns - heard entries (> 0: under-determined)
   std::vector<SearchCluster> clusters;       // largest first
-  std::vector<Box> boxes;                    // with keep_boxes: every solution box
+  std::vector<Box> boxes;                    // with keep_boxes: every solution box, cluster by cluster
   std::vector<Box> open;                     // INCOMPLETE: cells not yet decided
   std::int64_t nodes = 0;
   std::int64_t uncertified = 0;              // double said empty, intervals could not confirm: kept

@@ -38,8 +38,9 @@ bool lexicographically_less(const Box& a, const Box& b) {
 
 class Engine {
  public:
-  Engine(const CellTestFactory& make_test, const SearchOptions& options, double width, Clock::time_point start)
-      : options_(options), width_(width), start_(start),
+  Engine(const CellTestFactory& make_test, const SearchOptions& options, double width, Clock::time_point start,
+         std::int64_t roots)
+      : options_(options), width_(width), start_(start), open_now_(roots), max_open_(roots),
         states_([&make_test] { ThreadState state;
           state.test = make_test();
           return state; }) {}
@@ -114,8 +115,7 @@ class Engine {
   }
 
   // The paper's strategy: breadth-first, every coordinate halved at once.
-  void breadth_first(Cell root) {
-    std::vector<Cell> level{std::move(root)};
+  void breadth_first(std::vector<Cell> level) {
     while (!level.empty()) {
       open_now_.store(static_cast<std::int64_t>(level.size()));
       note_open(static_cast<std::int64_t>(level.size()));
@@ -189,8 +189,8 @@ class Engine {
   std::atomic<std::int64_t> boxes_kept_{0};
   std::atomic<double> last_report_{0};
   std::mutex report_mutex_;
-  std::atomic<std::int64_t> open_now_{1};  // the root
-  std::atomic<std::int64_t> max_open_{1};
+  std::atomic<std::int64_t> open_now_;  // cells created and not yet visited
+  std::atomic<std::int64_t> max_open_;
   tbb::enumerable_thread_specific<ThreadState> states_;
 };
 
@@ -209,12 +209,21 @@ Box box_of(const Cell& cell) {
 
 Exploration explore(const Cell& root, const CellTestFactory& make_test, const SearchOptions& options,
                     double width, int threads, Clock::time_point start) {
-  Engine engine(make_test, options, width, start);
-  engine.set_box_bytes(root.lo.size());
+  return explore(std::vector<Cell>{root}, make_test, options, width, threads, start);
+}
+
+Exploration explore(const std::vector<Cell>& roots, const CellTestFactory& make_test, const SearchOptions& options,
+                    double width, int threads, Clock::time_point start) {
+  Engine engine(make_test, options, width, start, static_cast<std::int64_t>(roots.size()));
+  if (roots.empty()) return engine.collect();
+  engine.set_box_bytes(roots.front().lo.size());
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    if (options.strategy == SearchStrategy::kPaper) engine.breadth_first(root);
-    else engine.depth_first(root);
+    if (options.strategy == SearchStrategy::kPaper) {
+      engine.breadth_first(roots);
+    } else {
+      tbb::parallel_for(std::size_t{0}, roots.size(), [&](std::size_t k) { engine.depth_first(roots[k]); });
+    }
   });
   return engine.collect();
 }

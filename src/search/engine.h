@@ -48,4 +48,9 @@ using CellTestFactory = std::function<std::unique_ptr<CellTest>()>;
 Exploration explore(const Cell& root, const CellTestFactory& make_test, const SearchOptions& options,
                     double width, int threads, std::chrono::steady_clock::time_point start);
 
+// The same from several roots at once (breadth-first: they are the first level). Limits count
+// from `start` and over all roots together.
+Exploration explore(const std::vector<Cell>& roots, const CellTestFactory& make_test, const SearchOptions& options,
+                    double width, int threads, std::chrono::steady_clock::time_point start);
+
 }  // namespace tdoa::search

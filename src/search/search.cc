@@ -21,6 +21,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+std::string figure(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", value);
+  return buffer;
+}
+
 int degrees_of_freedom(const Instance& instance) {
   int heard = 0;
   for (int j = 0; j < instance.num_signals(); ++j) heard += instance.num_heard(j);
@@ -64,11 +70,16 @@ std::unique_ptr<search::Side> make_side(const Instance& instance, SearchSide sid
   return search::make_band_receiver_side(instance, eps, extent, narrow);
 }
 
+// A cluster with its solution boxes.
+struct Group {
+  SearchCluster cluster;
+  std::vector<Box> boxes;
+};
+
 // Clusters, largest first, each with a representative refined from its most central box.
-std::vector<SearchCluster> make_clusters(const Instance& instance, const search::Side& side,
-                                         const std::vector<Box>& leaves, const SearchResult& result,
-                                         bool keep_boxes) {
-  std::vector<SearchCluster> clusters;
+std::vector<Group> make_clusters(const Instance& instance, const search::Side& side, const std::vector<Box>& leaves,
+                                 const SearchResult& result) {
+  std::vector<Group> clusters;
   // Boxes closer than the width are one cluster: narrowing (and, at a coarse width, a box that
   // cannot be excluded beside the solution) leaves gaps below the resolution asked for, and
   // solutions that close cannot be told apart at that width anyway.
@@ -112,12 +123,89 @@ std::vector<SearchCluster> make_clusters(const Instance& instance, const search:
     cluster.representative.verified = report.pass;
     cluster.representative.box = cluster.hull;
     cluster.representative.box_count = cluster.boxes;
-    if (keep_boxes) {
-      for (const int index : group) cluster.representative.boxes.push_back(leaves[static_cast<std::size_t>(index)]);
-    }
-    clusters.push_back(std::move(cluster));
+    Group entry{std::move(cluster), {}};
+    for (const int index : group) entry.boxes.push_back(leaves[static_cast<std::size_t>(index)]);
+    clusters.push_back(std::move(entry));
   }
   return clusters;
+}
+
+// Re-searching clusters whose representative fails at eps (default strategy): at a coarse width a
+// cluster can be made of boxes beside a solution, or near a configuration that only nearly
+// explains the data, which no box of that width can exclude. Their boxes are searched again at
+// widths kResolveFactor, kResolveFactor^2, ... times finer, with the same certified test: a
+// cluster that leaves no box is excluded (proven), one whose boxes remain gets representatives
+// from its finer boxes. A re-search stopped by a limit changes nothing (its coarse boxes still
+// enclose everything), and the whole re-search may use at most as many nodes as the search.
+constexpr double kResolveFactor = 8;
+constexpr int kResolveRounds = 2;
+constexpr std::int64_t kResolveMinNodes = 20000;
+
+struct Resolution {
+  int searched = 0, excluded = 0;
+  double finest = 0;
+};
+
+Resolution resolve_unverified(const Instance& instance, const search::Side& side, const SearchOptions& options,
+                              Clock::time_point started, std::vector<Group>* groups, SearchResult* result) {
+  Resolution done;
+  std::int64_t budget = std::max(kResolveMinNodes, result->nodes);
+  std::vector<bool> settled(groups->size(), false);  // verified, or its re-search hit a limit
+  for (int round = 1; round <= kResolveRounds; ++round) {
+    const double width = result->width / std::pow(kResolveFactor, round);
+    std::vector<Group> next;
+    std::vector<bool> next_settled;
+    bool searched = false;
+    for (std::size_t k = 0; k < groups->size(); ++k) {
+      Group& group = (*groups)[k];
+      if (settled[k] || group.cluster.representative.verified || budget <= 0) {
+        next.push_back(std::move(group));
+        next_settled.push_back(true);
+        continue;
+      }
+      std::vector<search::Cell> roots;
+      for (const Box& box : group.boxes) {
+        search::Cell cell = side.root();
+        cell.lo.assign(box.lower.data(), box.lower.data() + box.lower.size());
+        cell.hi.assign(box.upper.data(), box.upper.data() + box.upper.size());
+        roots.push_back(std::move(cell));
+      }
+      SearchOptions limited = options;
+      limited.max_nodes = budget;
+      const search::Exploration fine = search::explore(
+          roots, [&side] { return side.make_test(); }, limited, width, result->threads, started);
+      budget -= fine.nodes;
+      result->nodes += fine.nodes;
+      result->uncertified += fine.uncertified;
+      if (round == 1) ++done.searched;
+      searched = true;
+      if (fine.stopped) {
+        next.push_back(std::move(group));
+        next_settled.push_back(true);
+        continue;
+      }
+      done.finest = width;
+      std::vector<Group> parts = make_clusters(instance, side, fine.leaves, *result);
+      if (parts.empty()) ++done.excluded;
+      for (Group& part : parts) {
+        next.push_back(std::move(part));
+        next_settled.push_back(false);
+      }
+    }
+    std::vector<std::size_t> order(next.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&next](std::size_t a, std::size_t b) {
+      return next[a].cluster.boxes > next[b].cluster.boxes;
+    });
+    groups->clear();
+    settled.clear();
+    for (const std::size_t k : order) {
+      groups->push_back(std::move(next[k]));
+      settled.push_back(next_settled[k]);
+    }
+    if (!searched) break;
+  }
+  return done;
 }
 
 SearchResult run_search(const Instance& instance, const SearchOptions& options) {
@@ -156,8 +244,18 @@ SearchResult run_search(const Instance& instance, const SearchOptions& options) 
   result.uncertified = exploration.uncertified;
   result.max_open = exploration.max_open;
   result.open = std::move(exploration.open);
-  result.clusters = make_clusters(instance, *side, exploration.leaves, result, options.keep_boxes);
-  if (options.keep_boxes) result.boxes = std::move(exploration.leaves);
+  std::vector<Group> groups = make_clusters(instance, *side, exploration.leaves, result);
+  Resolution resolution;
+  if (!exploration.stopped && options.strategy == SearchStrategy::kDefault && options.resolve) {
+    resolution = resolve_unverified(instance, *side, options, started, &groups, &result);
+  }
+  for (Group& group : groups) {
+    if (options.keep_boxes) {
+      group.cluster.representative.boxes = group.boxes;
+      result.boxes.insert(result.boxes.end(), group.boxes.begin(), group.boxes.end());
+    }
+    result.clusters.push_back(std::move(group.cluster));
+  }
 
   if (exploration.stopped) {
     result.status = SearchStatus::kIncomplete;
@@ -175,6 +273,11 @@ SearchResult run_search(const Instance& instance, const SearchOptions& options) 
       result.message += "; under-determined: " + std::to_string(result.degrees_of_freedom) +
                         " more unknowns than heard entries, so solutions form a continuum";
     }
+  }
+  if (resolution.searched > 0) {
+    result.message += "; " + std::to_string(resolution.searched) + " unverified cluster(s) searched again";
+    if (resolution.finest > 0) result.message += " down to width " + figure(resolution.finest);
+    result.message += ", " + std::to_string(resolution.excluded) + " excluded";
   }
   int unverified = 0;
   for (const SearchCluster& cluster : result.clusters) unverified += cluster.representative.verified ? 0 : 1;
@@ -202,12 +305,6 @@ double test_margin(const Instance& instance, SearchSide side) {
     sum += heard - 2;
   }
   return n > 0 ? sum / n : 0;
-}
-
-std::string figure(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3g", value);
-  return buffer;
 }
 
 }  // namespace

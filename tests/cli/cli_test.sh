@@ -104,6 +104,12 @@ expect 0 "^PASS" -- "$tdoa" verify "$data/unit-disc.csv" "$work/solved.json"
 # Narrowing makes a fine width cheap: exact data certified to 1e-7 with the verified solution.
 expect 0 "^UNIQUE: one cluster" -- "$tdoa" solve "$data/unit-disc.csv" --eps 1e-9 --width 1e-7 --max-nodes 200000 -q
 expect 0 "^UNIQUE: one cluster" -- "$tdoa" solve "$data/unit-disc.csv" --width 1e-3 --no-narrow -q
+# Clusters whose representatives fail at width 1e-3 are searched again finer and excluded.
+expect 0 "wrote" -- "$tdoa" simulate -m 5 --seed 5004 -o "$work/m5"
+expect 0 "^UNIQUE: one cluster; 4 unverified cluster.s. searched again down to width 0.000125, 4 excluded" -- \
+  "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q
+expect 0 "^AMBIGUOUS: 5 cluster.s.; 4 representative.s. not verified" -- \
+  "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q --no-resolve
 expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/solved.json" "$data/unit-disc.truth.json" --max-error 1e-6
 expect 5 "^INCOMPLETE: stopped by a limit" -- "$tdoa" solve "$data/unit-disc.csv" --max-nodes 500 -q -o "$work/partial.json"
 expect 0 '"status": "INCOMPLETE"' -- cat "$work/partial.json"
