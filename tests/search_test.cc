@@ -109,6 +109,65 @@ TEST(BandTest, NeverPrunesWhatBruteForceExplains) {
   EXPECT_GT(feasible, 100);
 }
 
+// Whether some source on a polar grid admits an emission time for some receiver positions in
+// their boxes (the exact per-signal condition, with distances to the boxes themselves).
+bool brute_force_feasible_in_boxes(const std::vector<ReceiverBox>& boxes, const SignalData& signal, double extent,
+                                   double eps) {
+  for (int a = 0; a < 360; ++a) {
+    const double angle = a * std::numbers::pi / 180;
+    for (int r = 0; r <= 300; ++r) {
+      const double rho = extent * r / 300.0;
+      const double sx = rho * std::cos(angle), sy = rho * std::sin(angle);
+      double latest = -1e300, earliest = 1e300;
+      for (std::size_t k = 0; k < signal.heard.size(); ++k) {
+        const ReceiverBox& b = boxes[static_cast<std::size_t>(signal.heard[k])];
+        const double gx = std::max({b.x_lo - sx, sx - b.x_hi, 0.0}), gy = std::max({b.y_lo - sy, sy - b.y_hi, 0.0});
+        const double fx = std::max(b.x_hi - sx, sx - b.x_lo), fy = std::max(b.y_hi - sy, sy - b.y_lo);
+        latest = std::max(latest, signal.range[k] - eps - std::hypot(fx, fy));
+        earliest = std::min(earliest, signal.range[k] + eps - std::hypot(gx, gy));
+      }
+      if (latest <= earliest) return true;
+    }
+  }
+  return false;
+}
+
+// Wide receiver boxes, as near the root of a search: the bands leave long thin sectors, which the
+// test splits along their rays as well as across. An empty verdict that is certified must leave
+// no source anywhere, whichever way the sectors were cut.
+TEST(BandTest, NeverPrunesWhatBruteForceExplainsOnWideBoxes) {
+  std::mt19937 engine(11);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  BandProblem problem;
+  problem.eps = 1e-9;
+  problem.extent = 2;
+  BandTester tester(problem);
+  int empty = 0, feasible = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    std::vector<ReceiverBox> boxes = {point_box(0, 0)};
+    for (int i = 1; i < 4; ++i) {
+      boxes.push_back(point_box(unit(engine), unit(engine), 0.05 + 0.3 * std::abs(unit(engine))));
+    }
+    // Every other source far out, where only the outer end of a long sector can hold it.
+    const double angle = std::numbers::pi * unit(engine), reach = trial % 2 ? 1.9 : 1.0 + 0.9 * unit(engine);
+    const double sx = reach * std::cos(angle), sy = reach * std::sin(angle);
+    std::vector<double> times;
+    const double perturbation = 0.7 + 0.5 * unit(engine);
+    for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy) + perturbation * unit(engine));
+    const SignalData signal = signal_of(times);
+    double witness = 0.5;
+    const Verdict verdict = tester.test(signal, boxes, &witness);
+    if (verdict == Verdict::kEmpty && tester.certify_last_empty(signal, boxes)) {
+      ++empty;
+      EXPECT_FALSE(brute_force_feasible_in_boxes(boxes, signal, problem.extent, problem.eps)) << "trial " << trial;
+    } else if (verdict == Verdict::kFeasible) {
+      ++feasible;
+    }
+  }
+  EXPECT_GT(empty, 20);  // both outcomes occur
+  EXPECT_GT(feasible, 20);
+}
+
 TEST(BandTest, DegenerateCases) {
   BandProblem problem;
   problem.eps = 1e-3;

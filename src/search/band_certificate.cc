@@ -97,16 +97,17 @@ template <class Cones, class Undecided>
 void recheck_empty(const IntervalSignal& s, const kernel::Member<double>* guide, const Cones& cones,
                    Undecided undecided) {
   struct Piece {
-    double t0, t1;
+    double t0, t1, rho0, rho1;
     int extra;
   };
   std::vector<Piece> pieces;
-  for (const auto& cone : cones) pieces.push_back({cone.t0, cone.t1, 0});
+  for (const auto& cone : cones) pieces.push_back({cone.t0, cone.t1, cone.rho0, cone.rho1, 0});
   while (!pieces.empty()) {
     const Piece piece = pieces.back();
     pieces.pop_back();
+    // The window's ends are exact doubles; the rigorous rho_max still bounds it from above.
     if (kernel::cone_is_empty_linear<IntervalOps, Interval>(s.bands, s.count, s.members, guide, piece.t0, piece.t1,
-                                                            s.rho_max)) {
+                                                            piece.rho0, std::min(piece.rho1, s.rho_max))) {
       continue;
     }
     if (piece.extra >= kExtraDepth) {
@@ -114,8 +115,8 @@ void recheck_empty(const IntervalSignal& s, const kernel::Member<double>* guide,
       continue;
     }
     const double middle = 0.5 * (piece.t0 + piece.t1);
-    pieces.push_back({piece.t0, middle, piece.extra + 1});
-    pieces.push_back({middle, piece.t1, piece.extra + 1});
+    pieces.push_back({piece.t0, middle, piece.rho0, piece.rho1, piece.extra + 1});
+    pieces.push_back({middle, piece.t1, piece.rho0, piece.rho1, piece.extra + 1});
   }
 }
 
@@ -138,7 +139,7 @@ RegionVerdict BandTester::certify_region(const SignalData& signal, const std::ve
   // Adds the sector of a cone unless the intervals prove it empty.
   auto add = [&](double t0, double t1) {
     double box[4];
-    if (!kernel::cone_sector<IntervalOps, Interval>(s.bands, s.count, s.members, t0, t1, s.rho_max, box)) return;
+    if (!kernel::cone_sector<IntervalOps, Interval>(s.bands, s.count, s.members, t0, t1, 0.0, s.rho_max, box)) return;
     if (kernel::spread_is_empty<IntervalOps, Interval>(s.members, s.count + 1, box[0], box[1], box[2], box[3])) return;
     hull.x_lo = std::min(hull.x_lo, box[0]), hull.x_hi = std::max(hull.x_hi, box[1]);
     hull.y_lo = std::min(hull.y_lo, box[2]), hull.y_hi = std::max(hull.y_hi, box[3]);

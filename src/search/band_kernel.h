@@ -129,12 +129,14 @@ void dot_range(const Band<NT>& band, const NT& e0x, const NT& e0y, const NT& e1x
   *q_lo = maybe_opposite ? NT(-band.norm) : Ops::min(q0, q1);
 }
 
-// The bounding box of the sources the focus bands leave in the cone of directions [t0, t1]:
-// the sector {F + rho e : rho in [lower, upper], e in the cone}. False when the bands alone leave
-// nothing: some lower end exceeds some upper end (or rho_max, or is infinite) for every direction.
+// The bounding box of the sources the focus bands leave in the cone of directions [t0, t1] and
+// the window [rho_min, rho_max] of distances from the focus: the sector {F + rho e : rho in
+// [lower, upper], e in the cone}. False when the bands alone leave nothing there: some lower end
+// exceeds some upper end (or the window, or is infinite) for every direction. With `rho_range`,
+// also writes [lower, upper].
 template <class Ops, class NT, class Bands, class Members>
-bool cone_sector(const Bands& bands, int count, const Members& members, double t0, double t1, double rho_max,
-                 double* box) {
+bool cone_sector(const Bands& bands, int count, const Members& members, double t0, double t1, double rho_min,
+                 double rho_max, double* box, double* rho_range = nullptr) {
   double p0x, p0y, p1x, p1y;
   square_point(t0, &p0x, &p0y);
   square_point(t1 == 8 ? 0 : t1, &p1x, &p1y);
@@ -142,7 +144,7 @@ bool cone_sector(const Bands& bands, int count, const Members& members, double t
   const NT n0 = Ops::sqrt(NT(p0x) * p0x + NT(p0y) * p0y);
   const NT n1 = Ops::sqrt(NT(p1x) * p1x + NT(p1y) * p1y);
   const NT e0x = NT(p0x) / n0, e0y = NT(p0y) / n0, e1x = NT(p1x) / n1, e1y = NT(p1y) / n1;
-  double lower = 0, upper = rho_max;  // rho_max: an upper bound, rounded up by the caller
+  double lower = rho_min, upper = rho_max;  // rho_max: an upper bound, rounded up by the caller
   for (int k = 0; k < count; ++k) {
     NT q_lo, q_hi;
     dot_range<Ops>(bands[k], e0x, e0y, e1x, e1y, &q_lo, &q_hi);
@@ -162,6 +164,7 @@ bool cone_sector(const Bands& bands, int count, const Members& members, double t
     }
   }
   box[0] = x_lo, box[1] = x_hi, box[2] = y_lo, box[3] = y_hi;
+  if (rho_range) rho_range[0] = lower, rho_range[1] = upper;
   return true;
 }
 
@@ -171,7 +174,7 @@ template <class Ops, class NT, class Bands, class Members>
 bool cone_is_empty(const Bands& bands, int count, const Members& members, double t0, double t1,
                    double rho_max) {
   double box[4];
-  if (!cone_sector<Ops, NT>(bands, count, members, t0, t1, rho_max, box)) return true;
+  if (!cone_sector<Ops, NT>(bands, count, members, t0, t1, 0.0, rho_max, box)) return true;
   return spread_is_empty<Ops, NT>(members, count + 1, box[0], box[1], box[2], box[3]);
 }
 

@@ -15,6 +15,10 @@ constexpr std::size_t kMaxRegionCones = 32;  // source_region gives up beyond th
 // Cones this deep and deeper also try the linear relaxation (band_linear.h) before they are split:
 // wider sectors are rarely decided by it (curvature), and it costs several cone tests.
 constexpr int kLinearFromDepth = 4;
+// From this depth on, an undecided cone whose sector is longer along its rays than across is split
+// in distance from the focus rather than in direction: with wide cells the bands leave long thin
+// sectors, whose bounds over the whole length stay loose however narrow the directions get.
+constexpr int kRadialFromDepth = 4;
 
 using kernel::Band;
 using kernel::DoubleOps;
@@ -85,12 +89,12 @@ bool point_explains(int count, const Member<double>* members, double x, double y
 // A source along direction t that satisfies the exact condition for every receiver: among a few
 // points of the stretch of rho that the focus bands allow, the first where an emission time fits.
 bool feasible_point(const Band<double>* bands, int count, const Member<double>* members, double t,
-                    double rho_max, double* sx, double* sy, bool central = false) {
+                    double rho_max, double* sx, double* sy, bool central = false, double rho_min = 0) {
   double px, py;
   kernel::square_point(t, &px, &py);
   const double norm = std::sqrt(px * px + py * py);
   const double ex = px / norm, ey = py / norm;
-  double lower = 0, upper = rho_max;
+  double lower = rho_min, upper = rho_max;
   for (int k = 0; k < count; ++k) {
     const double q = bands[k].cx * ex + bands[k].cy * ey;
     lower = std::max(lower, kernel::rho_lower<DoubleOps>(bands[k], q));
@@ -117,14 +121,17 @@ double square_parameter(double dx, double dy) {
   return dy > 0 ? 2 + (1 - x) : 6 + (x + 1);                                             // sides 1, 3
 }
 
-// Whether the cone certainly holds no source, in double precision: the bands and the box test
-// (band_kernel.h), and from kLinearFromDepth on the linear relaxation too, which otherwise may
-// leave in *candidate a source that satisfies it (NaN if none). Writes the sector's bounding box
-// to `box` when the bands leave one.
+// Whether the cone certainly holds no source within [rho_min, rho_max] of the focus, in double
+// precision: the bands and the box test (band_kernel.h), and from kLinearFromDepth on the linear
+// relaxation too, which otherwise may leave in *candidate a source that satisfies it (NaN if
+// none). Writes the sector's bounding box to `box` and its distances to `rho_range` when the
+// bands leave one.
 bool cone_is_empty(const Band<double>* bands, int count, const Member<double>* members, double t0, double t1,
-                   int depth, double rho_max, double* box, double* candidate) {
+                   int depth, double rho_min, double rho_max, double* box, double* rho_range, double* candidate) {
   candidate[0] = candidate[1] = std::nan("");
-  if (!kernel::cone_sector<DoubleOps, double>(bands, count, members, t0, t1, rho_max, box)) return true;
+  if (!kernel::cone_sector<DoubleOps, double>(bands, count, members, t0, t1, rho_min, rho_max, box, rho_range)) {
+    return true;
+  }
   if (kernel::spread_is_empty<DoubleOps, double>(members, count + 1, box[0], box[1], box[2], box[3])) return true;
   if (depth < kLinearFromDepth) return false;
   kernel::LinearPiece<DoubleOps, double> piece;
@@ -172,8 +179,9 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
     const Cone cone = stack_.back();
     stack_.pop_back();
     double candidate[2];
-    double box[4];
-    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, rho_max, box, candidate)) {
+    double box[4], rho[2];
+    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, cone.rho0, std::min(cone.rho1, rho_max), box, rho,
+                      candidate)) {
       empty_leaves_.push_back(cone);
       continue;
     }
@@ -186,13 +194,23 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
       return Verdict::kFeasible;
     }
     const double middle = 0.5 * (cone.t0 + cone.t1);
-    if (feasible_point(b, count, m, middle, rho_max, &x, &y)) {
+    if (feasible_point(b, count, m, middle, std::min(cone.rho1, rho_max), &x, &y, false, cone.rho0)) {
       *witness = middle;
       return Verdict::kFeasible;
     }
     if (cone.depth >= kMaxConeDepth) return Verdict::kUnknown;
+    // The sector spans (t1 - t0) * pi / 4 radians, roughly, at distance up to rho[1].
+    if (cone.depth >= kRadialFromDepth && rho[1] - rho[0] > (cone.t1 - cone.t0) * 0.785 * rho[1]) {
+      // The two windows tile the cone's own (not the double-precision [rho[0], rho[1]]), so the
+      // certificate's pieces cover everything the cone covered.
+      const double split = 0.5 * (rho[0] + rho[1]);
+      stack_.push_back({cone.t0, cone.t1, cone.depth + 1, split, cone.rho1});
+      stack_.push_back({cone.t0, cone.t1, cone.depth + 1, cone.rho0, split});
+      continue;
+    }
     // The half nearer the inherited direction is searched first.
-    const Cone low{cone.t0, middle, cone.depth + 1}, high{middle, cone.t1, cone.depth + 1};
+    const Cone low{cone.t0, middle, cone.depth + 1, cone.rho0, cone.rho1};
+    const Cone high{middle, cone.t1, cone.depth + 1, cone.rho0, cone.rho1};
     const bool high_first = start >= middle;
     stack_.push_back(high_first ? low : high);
     stack_.push_back(high_first ? high : low);
@@ -217,9 +235,9 @@ RegionVerdict BandTester::source_region(const SignalData& signal, const std::vec
   while (!stack_.empty()) {
     const Cone cone = stack_.back();
     stack_.pop_back();
-    double box[4];
+    double box[4], rho[2];
     double candidate[2];
-    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, rho_max, box, candidate)) {
+    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, 0, rho_max, box, rho, candidate)) {
       empty_leaves_.push_back(cone);
       continue;
     }

@@ -78,9 +78,11 @@ class BandTester {
                     double* x, double* y) const;
 
  private:
+  // Directions [t0, t1] (see band_kernel.h) and distances [rho0, rho1] from the focus.
   struct Cone {
     double t0, t1;
     int depth;
+    double rho0 = 0, rho1 = kernel::kInfinity;
   };
   // Fills bands_ and members_ for the signal in double precision; returns the number of bands.
   int prepare(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* rho_max);
