@@ -22,7 +22,7 @@ def main(folder):
     protocol = rows(f"{folder}/protocol.csv")
     # Fig. 2: cumulative distribution of nodes per m (exact data).
     for noise in ("exact", "jitter"):
-        fig, ax = plt.subplots(figsize=(6, 4))
+        fig, ax = plt.subplots(figsize=(8, 4.5))
         by = defaultdict(list)
         for r in protocol:
             if r["noise"] == noise:
@@ -35,7 +35,7 @@ def main(folder):
         ax.set_xlabel("nodes")
         ax.set_ylabel("fraction of runs")
         ax.set_title(f"Cumulative distribution of nodes ({noise})")
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, ncol=2, bbox_to_anchor=(1.02, 1), loc="upper left")
         fig.tight_layout()
         fig.savefig(f"{folder}/nodes_cdf_{noise}.png", dpi=120)
     # Fig. 3: nodes against the minimal receiver distance.

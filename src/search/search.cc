@@ -142,8 +142,8 @@ constexpr int kResolveRounds = 2;
 constexpr std::int64_t kResolveMinNodes = 20000;
 
 struct Resolution {
-  int searched = 0, excluded = 0;
-  double finest = 0;
+  int searched = 0, excluded = 0;  // clusters searched again (in any round), and those that left nothing
+  double finest = 0;               // the finest width a re-search finished at
 };
 
 Resolution resolve_unverified(const Instance& instance, const search::Side& side, const SearchOptions& options,
@@ -177,7 +177,7 @@ Resolution resolve_unverified(const Instance& instance, const search::Side& side
       budget -= fine.nodes;
       result->nodes += fine.nodes;
       result->uncertified += fine.uncertified;
-      if (round == 1) ++done.searched;
+      ++done.searched;
       searched = true;
       if (fine.stopped) {
         next.push_back(std::move(group));
