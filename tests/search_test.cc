@@ -50,26 +50,51 @@ SignalData signal_of(const std::vector<double>& times) {
   return signal;
 }
 
+// Whether `explains(x, y)` holds at some point of a polar grid (angles x radii) around receiver 1
+// within `extent`.
+template <class Explains>
+bool somewhere_on_polar_grid(double extent, int angles, int radii, Explains explains) {
+  for (int a = 0; a < angles; ++a) {
+    const double angle = 2 * a * std::numbers::pi / angles;
+    for (int r = 0; r <= radii; ++r) {
+      const double rho = extent * r / radii;
+      if (explains(rho * std::cos(angle), rho * std::sin(angle))) return true;
+    }
+  }
+  return false;
+}
+
 // Brute force: is there a source on a fine polar grid around receiver 1 whose implied emission
 // times spread by at most 2 * slack? (The band test relaxes to differences with receiver 1 at
 // +-2 eps plus the radii, so it must never call such a signal empty.)
 bool brute_force_feasible(const std::vector<ReceiverBox>& boxes, const SignalData& signal, double extent,
                           double slack) {
-  for (int a = 0; a < 720; ++a) {
-    const double angle = a * std::numbers::pi / 360;
-    for (int r = 0; r <= 400; ++r) {
-      const double rho = extent * r / 400.0;
-      const double sx = rho * std::cos(angle), sy = rho * std::sin(angle);
-      double lo = 1e300, hi = -1e300;
-      for (std::size_t k = 0; k < signal.heard.size(); ++k) {
-        const ReceiverBox& b = boxes[static_cast<std::size_t>(signal.heard[k])];
-        const double u = signal.range[k] - std::hypot(b.cx - sx, b.cy - sy);
-        lo = std::min(lo, u), hi = std::max(hi, u);
-      }
-      if (hi - lo <= 2 * slack) return true;
+  return somewhere_on_polar_grid(extent, 720, 400, [&](double sx, double sy) {
+    double lo = 1e300, hi = -1e300;
+    for (std::size_t k = 0; k < signal.heard.size(); ++k) {
+      const ReceiverBox& b = boxes[static_cast<std::size_t>(signal.heard[k])];
+      const double u = signal.range[k] - std::hypot(b.cx - sx, b.cy - sy);
+      lo = std::min(lo, u), hi = std::max(hi, u);
     }
-  }
-  return false;
+    return hi - lo <= 2 * slack;
+  });
+}
+
+// Whether some source on a polar grid admits an emission time for some receiver positions in
+// their boxes (the exact per-signal condition, with distances to the boxes themselves).
+bool brute_force_feasible_in_boxes(const std::vector<ReceiverBox>& boxes, const SignalData& signal, double extent,
+                                   double eps) {
+  return somewhere_on_polar_grid(extent, 360, 300, [&](double sx, double sy) {
+    double latest = -1e300, earliest = 1e300;
+    for (std::size_t k = 0; k < signal.heard.size(); ++k) {
+      const ReceiverBox& b = boxes[static_cast<std::size_t>(signal.heard[k])];
+      const double gx = std::max({b.x_lo - sx, sx - b.x_hi, 0.0}), gy = std::max({b.y_lo - sy, sy - b.y_hi, 0.0});
+      const double fx = std::max(b.x_hi - sx, sx - b.x_lo), fy = std::max(b.y_hi - sy, sy - b.y_lo);
+      latest = std::max(latest, signal.range[k] - eps - std::hypot(fx, fy));
+      earliest = std::min(earliest, signal.range[k] + eps - std::hypot(gx, gy));
+    }
+    return latest <= earliest;
+  });
 }
 
 TEST(BandTest, NeverPrunesWhatBruteForceExplains) {
@@ -107,29 +132,6 @@ TEST(BandTest, NeverPrunesWhatBruteForceExplains) {
   }
   EXPECT_GT(empty, 20);     // both outcomes occur
   EXPECT_GT(feasible, 100);
-}
-
-// Whether some source on a polar grid admits an emission time for some receiver positions in
-// their boxes (the exact per-signal condition, with distances to the boxes themselves).
-bool brute_force_feasible_in_boxes(const std::vector<ReceiverBox>& boxes, const SignalData& signal, double extent,
-                                   double eps) {
-  for (int a = 0; a < 360; ++a) {
-    const double angle = a * std::numbers::pi / 180;
-    for (int r = 0; r <= 300; ++r) {
-      const double rho = extent * r / 300.0;
-      const double sx = rho * std::cos(angle), sy = rho * std::sin(angle);
-      double latest = -1e300, earliest = 1e300;
-      for (std::size_t k = 0; k < signal.heard.size(); ++k) {
-        const ReceiverBox& b = boxes[static_cast<std::size_t>(signal.heard[k])];
-        const double gx = std::max({b.x_lo - sx, sx - b.x_hi, 0.0}), gy = std::max({b.y_lo - sy, sy - b.y_hi, 0.0});
-        const double fx = std::max(b.x_hi - sx, sx - b.x_lo), fy = std::max(b.y_hi - sy, sy - b.y_lo);
-        latest = std::max(latest, signal.range[k] - eps - std::hypot(fx, fy));
-        earliest = std::min(earliest, signal.range[k] + eps - std::hypot(gx, gy));
-      }
-      if (latest <= earliest) return true;
-    }
-  }
-  return false;
 }
 
 // Wide receiver boxes, as near the root of a search: the bands leave long thin sectors, which the
