@@ -61,7 +61,7 @@ struct SearchOptions {
   // splitting them (off: bisection alone, to measure what narrowing gains).
   bool narrow = true;
   // Default strategy: search the boxes of clusters whose representative fails at eps again at 8
-  // and 64 times finer widths (within the search's own node count), so that clusters only a
+  // and 64 times finer widths (within a quarter of the search's nodes), so that clusters only a
   // coarse width left standing are excluded. Off: clusters as the search at `width` leaves them.
   bool resolve = true;
   double max_seconds = std::numeric_limits<double>::infinity();

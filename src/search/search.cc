@@ -136,31 +136,37 @@ std::vector<Group> make_clusters(const Instance& instance, const search::Side& s
 // widths kResolveFactor, kResolveFactor^2, ... times finer, with the same certified test: a
 // cluster that leaves no box is excluded (proven), one whose boxes remain gets representatives
 // from its finer boxes. A re-search stopped by a limit changes nothing (its coarse boxes still
-// enclose everything), and the whole re-search may use at most as many nodes as the search.
+// enclose everything). All re-searches together may use a quarter of the search's nodes (at least
+// kResolveMinNodes); the smallest clusters go first, since a cluster of a few boxes beside a
+// solution usually empties in a few hundred nodes, while paving a real solution more finely (whose
+// representative failed for other reasons) can take the whole budget.
 constexpr double kResolveFactor = 8;
 constexpr int kResolveRounds = 2;
 constexpr std::int64_t kResolveMinNodes = 20000;
+constexpr std::int64_t kResolveShare = 4;  // budget: the search's nodes / kResolveShare
 
 struct Resolution {
   int searched = 0, excluded = 0;  // clusters searched again (in any round), and those that left nothing
+  int stopped = 0;                 // re-searches a limit stopped (their clusters stay as they were)
   double finest = 0;               // the finest width a re-search finished at
 };
 
 Resolution resolve_unverified(const Instance& instance, const search::Side& side, const SearchOptions& options,
                               Clock::time_point started, std::vector<Group>* groups, SearchResult* result) {
   Resolution done;
-  std::int64_t budget = std::max(kResolveMinNodes, result->nodes);
+  std::int64_t budget = std::max(kResolveMinNodes, result->nodes / kResolveShare);
   std::vector<bool> settled(groups->size(), false);  // verified, or its re-search hit a limit
   for (int round = 1; round <= kResolveRounds; ++round) {
     const double width = result->width / std::pow(kResolveFactor, round);
-    std::vector<Group> next;
-    std::vector<bool> next_settled;
+    // Each cluster's outcome goes to its own slot, so the order of the result does not depend on
+    // the order of the re-searches: smallest clusters first (groups are ordered largest first).
+    std::vector<std::vector<Group>> slots(groups->size());
+    std::vector<bool> slot_settled(groups->size(), true);
     bool searched = false;
-    for (std::size_t k = 0; k < groups->size(); ++k) {
+    for (std::size_t k = groups->size(); k-- > 0;) {
       Group& group = (*groups)[k];
       if (settled[k] || group.cluster.representative.verified || budget <= 0) {
-        next.push_back(std::move(group));
-        next_settled.push_back(true);
+        slots[k].push_back(std::move(group));
         continue;
       }
       std::vector<search::Cell> roots;
@@ -180,16 +186,21 @@ Resolution resolve_unverified(const Instance& instance, const search::Side& side
       ++done.searched;
       searched = true;
       if (fine.stopped) {
-        next.push_back(std::move(group));
-        next_settled.push_back(true);
+        ++done.stopped;
+        slots[k].push_back(std::move(group));
         continue;
       }
       done.finest = width;
-      std::vector<Group> parts = make_clusters(instance, side, fine.leaves, *result);
-      if (parts.empty()) ++done.excluded;
-      for (Group& part : parts) {
+      slots[k] = make_clusters(instance, side, fine.leaves, *result);
+      slot_settled[k] = false;
+      if (slots[k].empty()) ++done.excluded;
+    }
+    std::vector<Group> next;
+    std::vector<bool> next_settled;
+    for (std::size_t k = 0; k < slots.size(); ++k) {
+      for (Group& part : slots[k]) {
         next.push_back(std::move(part));
-        next_settled.push_back(false);
+        next_settled.push_back(slot_settled[k]);
       }
     }
     std::vector<std::size_t> order(next.size());
@@ -278,6 +289,9 @@ SearchResult run_search(const Instance& instance, const SearchOptions& options) 
     result.message += "; " + std::to_string(resolution.searched) + " unverified cluster(s) searched again";
     if (resolution.finest > 0) result.message += " down to width " + figure(resolution.finest);
     result.message += ", " + std::to_string(resolution.excluded) + " excluded";
+    if (resolution.stopped > 0) {
+      result.message += ", " + std::to_string(resolution.stopped) + " left as they were (the re-search's node or time limit)";
+    }
   }
   int unverified = 0;
   for (const SearchCluster& cluster : result.clusters) unverified += cluster.representative.verified ? 0 : 1;
