@@ -455,6 +455,8 @@ TEST(ReceiverSearch, VerifiedClustersAreKeptWhenSearchingAgain) {
   const SearchResult r = search_receivers(s.instance, search);
   ASSERT_EQ(r.status, SearchStatus::kAmbiguous) << r.brief_report();
   ASSERT_EQ(r.clusters.size(), 2u) << r.brief_report();
+  // Five unverified clusters beside them were searched again and excluded; the two stayed.
+  EXPECT_NE(r.message.find("searched again"), std::string::npos) << r.message;
   for (const SearchCluster& cluster : r.clusters) {
     EXPECT_TRUE(cluster.representative.verified);
     EXPECT_TRUE(verify_configuration(s.instance, cluster.representative.configuration, r.eps).pass);

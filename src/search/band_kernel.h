@@ -168,14 +168,4 @@ bool cone_sector(const Bands& bands, int count, const Members& members, double t
   return true;
 }
 
-// Whether the cone of directions [t0, t1] certainly holds no source: the bands leave nothing, or
-// on the sector they leave no emission time fits all receivers together.
-template <class Ops, class NT, class Bands, class Members>
-bool cone_is_empty(const Bands& bands, int count, const Members& members, double t0, double t1,
-                   double rho_max) {
-  double box[4];
-  if (!cone_sector<Ops, NT>(bands, count, members, t0, t1, 0.0, rho_max, box)) return true;
-  return spread_is_empty<Ops, NT>(members, count + 1, box[0], box[1], box[2], box[3]);
-}
-
 }  // namespace tdoa::search::kernel

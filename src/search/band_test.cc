@@ -235,9 +235,9 @@ RegionVerdict BandTester::source_region(const SignalData& signal, const std::vec
   while (!stack_.empty()) {
     const Cone cone = stack_.back();
     stack_.pop_back();
-    double box[4], rho[2];
+    double box[4];
     double candidate[2];
-    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, 0, rho_max, box, rho, candidate)) {
+    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, 0, rho_max, box, nullptr, candidate)) {
       empty_leaves_.push_back(cone);
       continue;
     }

@@ -74,6 +74,7 @@ std::unique_ptr<search::Side> make_side(const Instance& instance, SearchSide sid
 struct Group {
   SearchCluster cluster;
   std::vector<Box> boxes;
+  bool left = false;  // a re-search of it was stopped by a limit: it stays as it is
 };
 
 // Clusters, largest first, each with a representative refined from its most central box.
@@ -155,17 +156,15 @@ Resolution resolve_unverified(const Instance& instance, const search::Side& side
                               Clock::time_point started, std::vector<Group>* groups, SearchResult* result) {
   Resolution done;
   std::int64_t budget = std::max(kResolveMinNodes, result->nodes / kResolveShare);
-  std::vector<bool> settled(groups->size(), false);  // verified, or its re-search hit a limit
   for (int round = 1; round <= kResolveRounds; ++round) {
     const double width = result->width / std::pow(kResolveFactor, round);
     // Each cluster's outcome goes to its own slot, so the order of the result does not depend on
     // the order of the re-searches: smallest clusters first (groups are ordered largest first).
     std::vector<std::vector<Group>> slots(groups->size());
-    std::vector<bool> slot_settled(groups->size(), true);
     bool searched = false;
     for (std::size_t k = groups->size(); k-- > 0;) {
       Group& group = (*groups)[k];
-      if (settled[k] || group.cluster.representative.verified || budget <= 0) {
+      if (group.left || group.cluster.representative.verified || budget <= 0) {
         slots[k].push_back(std::move(group));
         continue;
       }
@@ -187,33 +186,20 @@ Resolution resolve_unverified(const Instance& instance, const search::Side& side
       searched = true;
       if (fine.stopped) {
         ++done.stopped;
+        group.left = true;
         slots[k].push_back(std::move(group));
         continue;
       }
       done.finest = width;
       slots[k] = make_clusters(instance, side, fine.leaves, *result);
-      slot_settled[k] = false;
       if (slots[k].empty()) ++done.excluded;
     }
-    std::vector<Group> next;
-    std::vector<bool> next_settled;
-    for (std::size_t k = 0; k < slots.size(); ++k) {
-      for (Group& part : slots[k]) {
-        next.push_back(std::move(part));
-        next_settled.push_back(slot_settled[k]);
-      }
-    }
-    std::vector<std::size_t> order(next.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(), [&next](std::size_t a, std::size_t b) {
-      return next[a].cluster.boxes > next[b].cluster.boxes;
-    });
     groups->clear();
-    settled.clear();
-    for (const std::size_t k : order) {
-      groups->push_back(std::move(next[k]));
-      settled.push_back(next_settled[k]);
+    for (std::vector<Group>& slot : slots) {
+      for (Group& group : slot) groups->push_back(std::move(group));
     }
+    std::stable_sort(groups->begin(), groups->end(),
+                     [](const Group& a, const Group& b) { return a.cluster.boxes > b.cluster.boxes; });
     if (!searched) break;
   }
   return done;
