@@ -20,6 +20,7 @@ add_library(tdoa
   search/band_certificate.cc
   search/band_contractor.cc
   search/band_receiver_side.cc
+  search/band_smear.cc
   search/ring_test.cc
   search/ring_certificate.cc
   search/ring_side.cc

@@ -1,6 +1,8 @@
 // The receiver search: the band test against brute force, soundness (the truth is always
 // enclosed), statuses, and determinism across strategies and thread counts.
 #include "search/band_contractor.h"
+#include "search/band_smear.h"
+#include "search/engine.h"
 #include "search/band_test.h"
 #include "search/search_side.h"
 #include "test_support.h"
@@ -11,6 +13,8 @@
 #include <tdoa/search.h>
 #include <tdoa/instance_io.h>
 #include <tdoa/simulate.h>
+
+#include <Eigen/Dense>
 
 #include <cmath>
 #include <cstdlib>
@@ -493,6 +497,100 @@ TEST(ReceiverSearch, UniqueAndVerifiedOnTheBundledExample) {
   ASSERT_EQ(result.status, SearchStatus::kUnique) << result.brief_report();
   EXPECT_TRUE(result.clusters[0].representative.verified);
   EXPECT_LE(result.clusters[0].representative.max_residual, 1e-9);
+}
+
+// The closed-form smear of a signal heard by 4 receivers is |v_i u_i| / sum |v| per receiver
+// coordinate, with v the left null vector of the Jacobian rows (-u_i, 1) (here from an SVD).
+TEST(Smear, IsTheEliminatedConditionsGradient) {
+  std::mt19937_64 random(5);
+  std::uniform_real_distribution<double> coordinate(-1, 1);
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<double> lo(5), hi(5);
+    for (std::size_t k = 0; k < 5; ++k) lo[k] = hi[k] = coordinate(random);
+    const std::vector<ReceiverBox> boxes = cell_boxes(lo, hi, 4);
+    const double sx = coordinate(random), sy = coordinate(random);
+    SignalData signal = signal_of({0, 0, 0, 0});
+    std::vector<double> smear(5, 0.0);
+    search::add_smear(signal, boxes, sx, sy, &smear);
+
+    Eigen::Matrix<double, 4, 3> jacobian;
+    Eigen::Matrix<double, 2, 4> unit;
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector2d u = Eigen::Vector2d(boxes[static_cast<std::size_t>(i)].cx - sx,
+                                                boxes[static_cast<std::size_t>(i)].cy - sy).normalized();
+      unit.col(i) = u;
+      jacobian.row(i) << -u.x(), -u.y(), 1;
+    }
+    const Eigen::Vector4d v = Eigen::JacobiSVD<Eigen::MatrixXd>(jacobian, Eigen::ComputeFullU).matrixU().col(3);
+    EXPECT_LT((v.transpose() * jacobian).norm(), 1e-12);
+    std::vector<double> expected(5, 0.0);
+    for (int i = 1; i < 4; ++i) {
+      const double weight = std::abs(v(i)) / v.cwiseAbs().sum();
+      expected[static_cast<std::size_t>(search::gauge_x_index(i))] = weight * std::abs(unit(0, i));
+      if (const int y = search::gauge_y_index(i); y >= 0) expected[static_cast<std::size_t>(y)] = weight * std::abs(unit(1, i));
+    }
+    for (std::size_t k = 0; k < 5; ++k) EXPECT_NEAR(smear[k], expected[k], 1e-9) << "trial " << trial << " coordinate " << k;
+  }
+  // Three receivers leave no condition once source and emission are eliminated.
+  std::vector<double> smear(5, 0.0);
+  SignalData three = signal_of({0, 0, 0});
+  search::add_smear(three, cell_boxes(std::vector<double>(5, 0.3), std::vector<double>(5, 0.4), 4), 1, 1, &smear);
+  EXPECT_EQ(smear, std::vector<double>(5, 0.0));
+}
+
+// A test of cells that keeps all of them and asks to bisect coordinate 1 first.
+class SplitSecondCoordinate : public search::CellTest {
+ public:
+  explicit SplitSecondCoordinate(std::vector<search::Cell>* seen) : seen_(seen) {}
+  bool may_hold_solution(search::Cell& cell, std::int64_t*) override {
+    seen_->push_back(cell);
+    cell.split = 1;
+    return true;
+  }
+
+ private:
+  std::vector<search::Cell>* seen_;
+};
+
+// The engine bisects where the side asks while that coordinate is wider than the target, and the
+// widest coordinate otherwise: the paving is the same, the order of splits is the side's.
+TEST(Engine, TakesTheSidesSplitWhileItIsAboveTheWidth) {
+  search::Cell root;
+  root.lo = {0, 0};
+  root.hi = {4, 1};
+  std::vector<search::Cell> seen;
+  SearchOptions options;
+  options.threads = 1;
+  const search::Exploration result = search::explore(
+      root, [&seen] { return std::make_unique<SplitSecondCoordinate>(&seen); }, options, 0.25, 1,
+      std::chrono::steady_clock::now());
+  ASSERT_EQ(result.leaves.size(), 16u);  // 0.5 x 0.5 each: radius 0.25
+  bool first_split_second = false;
+  for (const search::Cell& cell : seen) {
+    EXPECT_GE(cell.hi[1] - cell.lo[1], 0.5) << "coordinate 1 split below the width";
+    if (cell.lo[0] == 0 && cell.hi[0] == 4 && cell.hi[1] - cell.lo[1] == 0.5) first_split_second = true;
+  }
+  EXPECT_TRUE(first_split_second);  // widest-first would never make a 4 x 0.5 cell
+  EXPECT_EQ(result.nodes, 31);  // 16 leaves, 15 splits
+}
+
+// Smear bisection certifies the same solution as bisecting the widest coordinate, in a quarter fewer
+// nodes at least.
+TEST(ReceiverSearch, SmearBisectionNeedsFewerNodes) {
+  const Simulation s = twenty_signals(20000);
+  SearchOptions search = exact_search(1e-3);
+  search.keep_boxes = true;
+  const SearchResult smear = search_receivers(s.instance, search);
+  search.smear = false;
+  const SearchResult widest = search_receivers(s.instance, search);
+  ASSERT_EQ(smear.status, SearchStatus::kUnique) << smear.brief_report();
+  ASSERT_EQ(widest.status, SearchStatus::kUnique) << widest.brief_report();
+  EXPECT_TRUE(encloses(smear, truth_coordinates(s.truth)));
+  EXPECT_TRUE(encloses(widest, truth_coordinates(s.truth)));
+  const Box& a = smear.clusters[0].hull;
+  const Box& b = widest.clusters[0].hull;
+  EXPECT_TRUE((a.lower.array() <= b.upper.array()).all() && (b.lower.array() <= a.upper.array()).all());
+  EXPECT_LT(4 * smear.nodes, 3 * widest.nodes) << smear.nodes << " against " << widest.nodes;  // 2,209 and 7,125
 }
 
 TEST(ReceiverSearch, CountsTheMostOpenCells) {

@@ -92,6 +92,7 @@ int run_protocol(const ProtocolArgs& a) {
           options.threads = a.threads;
           options.strategy = strategy == "paper" ? tdoa::SearchStrategy::kPaper : tdoa::SearchStrategy::kDefault;
           options.narrow = strategy != "bisect";  // "bisect": the default strategy without narrowing
+          options.smear = strategy != "widest";   // "widest": the default strategy bisecting the widest coordinate
           const SearchResult r = tdoa::search_receivers(s.instance, options);
           const bool enclosed = inside_any(r.boxes, truth) || inside_any(r.open, truth);
           int verified = 0;
@@ -236,7 +237,9 @@ int main(int argc, char** argv) {
   protocol->add_option("--runs", p.runs, "Instances per m")->capture_default_str();
   protocol->add_option("--m", p.signals, "Numbers of signals")->delimiter(',');
   protocol->add_option("--noise", p.noises, "exact and/or jitter")->delimiter(',');
-  protocol->add_option("--strategies", p.strategies, "default, bisect (default without narrowing) and/or paper")->delimiter(',');
+  protocol->add_option("--strategies", p.strategies, "default, bisect (default without narrowing), widest (default bisecting the widest coordinate) and/or paper")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"default", "bisect", "widest", "paper"}));
   protocol->add_option("--max-seconds", p.max_seconds, "Limit per search")->capture_default_str();
   protocol->add_option("--threads", p.threads, "Threads (0: all)");
   protocol->add_option("--csv", p.csv, "CSV output")->capture_default_str();

@@ -30,6 +30,7 @@ struct SolveArguments {
   int threads = 0;
   std::string strategy = "default";
   bool no_narrow = false;
+  bool no_smear = false;
   bool no_resolve = false;
   std::string side = "auto";
   bool toa = false;
@@ -109,6 +110,9 @@ Run add_solve_command(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "receivers", "senders"}))->capture_default_str();
   command->add_flag("--no-narrow", a->no_narrow,
                    "Default strategy: bisection only, without narrowing cells by interval Newton steps");
+  command->add_flag("--no-smear", a->no_smear,
+                   "Default strategy: always bisect the widest coordinate, not where the signals' conditions "
+                   "vary most");
   command->add_flag("--no-resolve", a->no_resolve,
                    "Default strategy: report clusters whose representative fails as the search at --width "
                    "leaves them, without searching their boxes again at finer widths");
@@ -138,6 +142,7 @@ Run add_solve_command(CLI::App& app) {
     options.threads = a->threads;
     options.strategy = a->strategy == "paper" ? SearchStrategy::kPaper : SearchStrategy::kDefault;
     options.narrow = !a->no_narrow;
+    options.smear = !a->no_smear;
     options.resolve = !a->no_resolve;
     options.max_seconds = a->max_seconds;
     options.max_nodes = a->max_nodes;

@@ -60,6 +60,10 @@ struct SearchOptions {
   // Default strategy, TDOA receiver side: narrow cells by certified interval Newton steps before
   // splitting them (off: bisection alone, to measure what narrowing gains).
   bool narrow = true;
+  // Default strategy, TDOA receiver side: bisect the coordinate along which the signals'
+  // conditions on the receivers vary most over the cell (smear), among those at least a quarter
+  // as wide as the widest (off: always the widest).
+  bool smear = true;
   // Default strategy: search the boxes of clusters whose representative fails at eps again at 8
   // and 64 times finer widths (within a quarter of the search's nodes), so that clusters only a
   // coarse width left standing are excluded. Off: clusters as the search at `width` leaves them.

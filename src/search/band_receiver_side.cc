@@ -1,6 +1,7 @@
 // The receiver side for TDOA data: receiver coordinates in the gauge frame, each cell tested
 // signal by signal with the certified band test (band_test.h).
 #include "search/band_contractor.h"
+#include "search/band_smear.h"
 #include "search/band_test.h"
 #include "search/search_side.h"
 
@@ -24,6 +25,10 @@ constexpr double kEnoughShrink = 0.75;    // another round only if the widths' s
 constexpr double kRefreshRegions = 4;
 constexpr double kBackOff = 16;           // after a round that gains nothing, wait until the radius is this much smaller
 constexpr std::size_t kRegionSlots = 5;   // x_lo, x_hi, y_lo, y_hi, radius of the cell enclosed at
+// Smear bisection picks among the coordinates at least this share of the widest one (4 and 16
+// gave the same node counts on the paper's protocol; 2 a tenth more).
+constexpr double kSmearRatio = 4;
+
 
 class BandReceiverSide;
 
@@ -36,16 +41,18 @@ class BandCellTest : public CellTest {
   const BandReceiverSide& side_;
   // Narrows the cell by Newton steps; false if that proves it empty.
   bool narrow(Cell& cell);
+  void choose_split(Cell& cell) const;
 
   BandTester tester_;
   std::vector<ReceiverBox> boxes_;
   std::vector<PlaneBox> regions_;
+  std::vector<double> smear_;
 };
 
 class BandReceiverSide : public Side {
  public:
-  BandReceiverSide(const Instance& instance, double eps, double extent, bool narrow)
-      : n_(instance.num_receivers()), narrow_(narrow) {
+  BandReceiverSide(const Instance& instance, double eps, double extent, const BandSideOptions& options)
+      : n_(instance.num_receivers()), options_(options) {
     problem_.speed = instance.speed;
     problem_.time_unit = instance.time_unit;
     problem_.sample_rate = instance.sample_rate;
@@ -109,11 +116,12 @@ class BandReceiverSide : public Side {
   const BandProblem& problem() const { return problem_; }
   const std::vector<SignalData>& signals() const { return signals_; }
   int n() const { return n_; }
-  bool narrows() const { return narrow_; }
+  bool narrows() const { return options_.narrow; }
+  bool smears() const { return options_.smear; }
 
  private:
   int n_;
-  bool narrow_;
+  BandSideOptions options_;
   BandProblem problem_;
   std::vector<SignalData> signals_;
 };
@@ -126,13 +134,33 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
     if (certainly_outside_extent(boxes_[static_cast<std::size_t>(i)], side_.problem().extent)) return false;
   }
   const std::vector<SignalData>& signals = side_.signals();
+  smear_.assign(cell.lo.size(), 0.0);
   for (std::size_t j = 0; j < signals.size(); ++j) {
-    if (tester_.test(signals[j], boxes_, &cell.witness[j]) != Verdict::kEmpty) continue;
+    const Verdict verdict = tester_.test(signals[j], boxes_, &cell.witness[j]);
+    if (verdict == Verdict::kFeasible && side_.smears()) {
+      add_smear(signals[j], boxes_, tester_.last_source_x(), tester_.last_source_y(), &smear_);
+    }
+    if (verdict != Verdict::kEmpty) continue;
     if (tester_.certify_last_empty(signals[j], boxes_)) return false;
     ++*uncertified;
   }
-  if (side_.narrows() && half_width(cell) <= cell.witness.back()) return narrow(cell);
+  if (side_.narrows() && half_width(cell) <= cell.witness.back() && !narrow(cell)) return false;
+  if (side_.smears()) choose_split(cell);
   return true;
+}
+
+// Bisects where the signals' conditions vary most over the cell (smear times width), among the
+// coordinates not much narrower than the widest.
+void BandCellTest::choose_split(Cell& cell) const {
+  double widest = 0;
+  for (std::size_t k = 0; k < cell.lo.size(); ++k) widest = std::max(widest, cell.hi[k] - cell.lo[k]);
+  double best = 0;
+  for (std::size_t k = 0; k < cell.lo.size(); ++k) {
+    const double w = cell.hi[k] - cell.lo[k];
+    if (w * kSmearRatio < widest || !(smear_[k] * w > best)) continue;
+    best = smear_[k] * w;
+    cell.split = static_cast<int>(k);
+  }
 }
 
 bool BandCellTest::narrow(Cell& cell) {
@@ -293,8 +321,9 @@ Configuration BandReceiverSide::start(const Box& box) const {
 
 }  // namespace
 
-std::unique_ptr<Side> make_band_receiver_side(const Instance& instance, double eps, double extent, bool narrow) {
-  return std::make_unique<BandReceiverSide>(instance, eps, extent, narrow);
+std::unique_ptr<Side> make_band_receiver_side(const Instance& instance, double eps, double extent,
+                                              const BandSideOptions& options) {
+  return std::make_unique<BandReceiverSide>(instance, eps, extent, options);
 }
 
 }  // namespace tdoa::search

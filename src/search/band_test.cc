@@ -161,7 +161,10 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
   Member<double>* m = members_.data();
 
   double x, y;
-  if (feasible_point(b, count, m, *witness, rho_max, &x, &y)) return Verdict::kFeasible;
+  if (feasible_point(b, count, m, *witness, rho_max, &x, &y)) {
+    last_x_ = x, last_y_ = y;
+    return Verdict::kFeasible;
+  }
 
   stack_.clear();
   empty_leaves_.clear();
@@ -191,11 +194,13 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
     if ((dx != 0 || dy != 0) && dx * dx + dy * dy <= rho_max * rho_max &&
         point_explains(count, m, candidate[0], candidate[1], false)) {
       *witness = square_parameter(dx, dy);
+      last_x_ = candidate[0], last_y_ = candidate[1];
       return Verdict::kFeasible;
     }
     const double middle = 0.5 * (cone.t0 + cone.t1);
     if (feasible_point(b, count, m, middle, std::min(cone.rho1, rho_max), &x, &y, false, cone.rho0)) {
       *witness = middle;
+      last_x_ = x, last_y_ = y;
       return Verdict::kFeasible;
     }
     if (cone.depth >= kMaxConeDepth) return Verdict::kUnknown;

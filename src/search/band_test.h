@@ -77,6 +77,10 @@ class BandTester {
   bool source_along(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double t,
                     double* x, double* y) const;
 
+  // After test() returned kFeasible: the source position it found.
+  double last_source_x() const { return last_x_; }
+  double last_source_y() const { return last_y_; }
+
  private:
   // Directions [t0, t1] (see band_kernel.h) and distances [rho0, rho1] from the focus.
   struct Cone {
@@ -88,6 +92,7 @@ class BandTester {
   int prepare(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* rho_max);
 
   const BandProblem& problem_;
+  double last_x_ = 0, last_y_ = 0;
   std::vector<Cone> stack_;
   std::vector<kernel::Band<double>> bands_;
   std::vector<kernel::Member<double>> members_;

@@ -100,6 +100,10 @@ class Engine {
     for (std::size_t k = 1; k < cell.lo.size(); ++k) {
       if (cell.hi[k] - cell.lo[k] > cell.hi[axis] - cell.lo[axis]) axis = k;
     }
+    if (cell.split >= 0 && 0.5 * (cell.hi[static_cast<std::size_t>(cell.split)] - cell.lo[static_cast<std::size_t>(cell.split)]) > width_) {
+      axis = static_cast<std::size_t>(cell.split);
+    }
+    cell.split = -1;
     const double middle = 0.5 * (cell.lo[axis] + cell.hi[axis]);
     Cell left = cell;
     left.hi[axis] = middle;

@@ -64,10 +64,10 @@ double default_extent(const Instance& instance) {
 
 // The side that searches `side` (not kAuto): TDOA receivers by bands, everything else by rings.
 std::unique_ptr<search::Side> make_side(const Instance& instance, SearchSide side, double eps, double extent,
-                                        bool narrow = false) {
+                                        const search::BandSideOptions& band = {}) {
   if (side == SearchSide::kSenders) return search::make_ring_sender_side(instance, eps, extent);
   if (instance.mode == Mode::kToa) return search::make_ring_receiver_side(instance, eps, extent);
-  return search::make_band_receiver_side(instance, eps, extent, narrow);
+  return search::make_band_receiver_side(instance, eps, extent, band);
 }
 
 // A cluster with its solution boxes.
@@ -231,8 +231,9 @@ SearchResult run_search(const Instance& instance, const SearchOptions& options) 
   result.degrees_of_freedom = degrees_of_freedom(instance);
   result.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 
-  const bool narrow = options.strategy == SearchStrategy::kDefault && options.narrow;
-  const std::unique_ptr<search::Side> side = make_side(instance, result.side, result.eps, result.extent, narrow);
+  const bool by_default = options.strategy == SearchStrategy::kDefault;
+  const std::unique_ptr<search::Side> side = make_side(instance, result.side, result.eps, result.extent,
+                                                       {by_default && options.narrow, by_default && options.smear});
   result.variables = side->variables();
 
   search::Exploration exploration = search::explore(

@@ -27,9 +27,15 @@ class Side {
   virtual std::vector<std::string> variables() const = 0;
 };
 
-// TDOA receivers, tested signal by signal with hyperbolic bands around a focus; with `narrow`,
-// cells are also narrowed by interval Newton steps before they are split (band_contractor.h).
-std::unique_ptr<Side> make_band_receiver_side(const Instance& instance, double eps, double extent, bool narrow);
+// TDOA receivers, tested signal by signal with hyperbolic bands around a focus. With `narrow`,
+// cells are also narrowed by interval Newton steps before they are split (band_contractor.h); with
+// `smear`, the test asks the engine to bisect where the signals' conditions vary most.
+struct BandSideOptions {
+  bool narrow = false;
+  bool smear = false;
+};
+std::unique_ptr<Side> make_band_receiver_side(const Instance& instance, double eps, double extent,
+                                              const BandSideOptions& options = {});
 
 // Ring sides: the searched points' coordinates (and, for TDOA senders, the emission times) are
 // searched; every other point is tested on its own against annuli. Senders: TDOA or TOA;
