@@ -544,9 +544,9 @@ class SplitSecondCoordinate : public search::CellTest {
   explicit SplitSecondCoordinate(std::vector<search::Cell>* seen) : seen_(seen) {}
   bool may_hold_solution(search::Cell& cell, std::int64_t*) override {
     seen_->push_back(cell);
-    cell.split = 1;
     return true;
   }
+  int split_axis(const search::Cell&) override { return 1; }
 
  private:
   std::vector<search::Cell>* seen_;

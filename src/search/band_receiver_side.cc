@@ -36,16 +36,17 @@ class BandCellTest : public CellTest {
  public:
   explicit BandCellTest(const BandReceiverSide& side);
   bool may_hold_solution(Cell& cell, std::int64_t* uncertified) override;
+  int split_axis(const Cell& cell) override;
 
  private:
   const BandReceiverSide& side_;
   // Narrows the cell by Newton steps; false if that proves it empty.
   bool narrow(Cell& cell);
-  void choose_split(Cell& cell) const;
 
   BandTester tester_;
   std::vector<ReceiverBox> boxes_;
   std::vector<PlaneBox> regions_;
+  std::vector<double> sources_;  // per signal, the source its test found in the last cell (NaN: none)
   std::vector<double> smear_;
 };
 
@@ -134,24 +135,28 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
     if (certainly_outside_extent(boxes_[static_cast<std::size_t>(i)], side_.problem().extent)) return false;
   }
   const std::vector<SignalData>& signals = side_.signals();
-  smear_.assign(cell.lo.size(), 0.0);
+  sources_.assign(2 * signals.size(), std::nan(""));
   for (std::size_t j = 0; j < signals.size(); ++j) {
     const Verdict verdict = tester_.test(signals[j], boxes_, &cell.witness[j]);
-    if (verdict == Verdict::kFeasible && side_.smears()) {
-      add_smear(signals[j], boxes_, tester_.last_source_x(), tester_.last_source_y(), &smear_);
-    }
+    if (verdict == Verdict::kFeasible) sources_[2 * j] = tester_.last_source_x(), sources_[2 * j + 1] = tester_.last_source_y();
     if (verdict != Verdict::kEmpty) continue;
     if (tester_.certify_last_empty(signals[j], boxes_)) return false;
     ++*uncertified;
   }
-  if (side_.narrows() && half_width(cell) <= cell.witness.back() && !narrow(cell)) return false;
-  if (side_.smears()) choose_split(cell);
+  if (side_.narrows() && half_width(cell) <= cell.witness.back()) return narrow(cell);
   return true;
 }
 
-// Bisects where the signals' conditions vary most over the cell (smear times width), among the
-// coordinates not much narrower than the widest.
-void BandCellTest::choose_split(Cell& cell) const {
+// Where the signals' conditions vary most over the cell (smear times width), among the
+// coordinates not much narrower than the widest; from the sources found in may_hold_solution.
+int BandCellTest::split_axis(const Cell& cell) {
+  if (!side_.smears()) return -1;
+  const std::vector<SignalData>& signals = side_.signals();
+  smear_.assign(cell.lo.size(), 0.0);
+  for (std::size_t j = 0; j < signals.size(); ++j) {
+    if (!std::isnan(sources_[2 * j])) add_smear(signals[j], boxes_, sources_[2 * j], sources_[2 * j + 1], &smear_);
+  }
+  int axis = -1;
   double widest = 0;
   for (std::size_t k = 0; k < cell.lo.size(); ++k) widest = std::max(widest, cell.hi[k] - cell.lo[k]);
   double best = 0;
@@ -159,8 +164,9 @@ void BandCellTest::choose_split(Cell& cell) const {
     const double w = cell.hi[k] - cell.lo[k];
     if (w * kSmearRatio < widest || !(smear_[k] * w > best)) continue;
     best = smear_[k] * w;
-    cell.split = static_cast<int>(k);
+    axis = static_cast<int>(k);
   }
+  return axis;
 }
 
 bool BandCellTest::narrow(Cell& cell) {

@@ -94,16 +94,17 @@ class Engine {
 
   // Default strategy: depth-first, bisecting the widest coordinate.
   void depth_first(Cell cell) {
-    if (!visit(cell, states_.local())) return;
+    ThreadState& state = states_.local();
+    if (!visit(cell, state)) return;
     note_open(open_now_.fetch_add(2, std::memory_order_relaxed) + 2);
     std::size_t axis = 0;
     for (std::size_t k = 1; k < cell.lo.size(); ++k) {
       if (cell.hi[k] - cell.lo[k] > cell.hi[axis] - cell.lo[axis]) axis = k;
     }
-    if (cell.split >= 0 && 0.5 * (cell.hi[static_cast<std::size_t>(cell.split)] - cell.lo[static_cast<std::size_t>(cell.split)]) > width_) {
-      axis = static_cast<std::size_t>(cell.split);
+    if (const int hint = state.test->split_axis(cell);
+        hint >= 0 && 0.5 * (cell.hi[static_cast<std::size_t>(hint)] - cell.lo[static_cast<std::size_t>(hint)]) > width_) {
+      axis = static_cast<std::size_t>(hint);
     }
-    cell.split = -1;
     const double middle = 0.5 * (cell.lo[axis] + cell.hi[axis]);
     Cell left = cell;
     left.hi[axis] = middle;

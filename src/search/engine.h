@@ -18,7 +18,6 @@ struct Cell {
   std::vector<double> lo, hi;
   std::vector<double> witness;  // the side's per-cell memory (feasible directions or points)
   int depth = 0;
-  int split = -1;  // the coordinate the side asks to bisect next (-1: the widest)
 };
 
 double half_width(const Cell& cell);  // the L-infinity radius
@@ -31,10 +30,13 @@ class CellTest {
   // False only when it is certified that no solution lies in the cell. A fast "empty" that the
   // certificate cannot confirm keeps the cell and adds one to *uncertified. May update the
   // cell's witness, which its children inherit, and may narrow the cell's bounds to a sub-box
-  // that is certified to hold every solution the cell held. May set cell.split to the coordinate
-  // the depth-first strategy should bisect; the engine takes it while that coordinate's radius
-  // is above the target width, else it bisects the widest.
+  // that is certified to hold every solution the cell held.
   virtual bool may_hold_solution(Cell& cell, std::int64_t* uncertified) = 0;
+  // The coordinate the depth-first strategy should bisect in `cell`, asked right after
+  // may_hold_solution kept it (same object, same cell), so the test may answer from what it
+  // found there; -1: the widest. The engine takes it while that coordinate's radius is above
+  // the target width, else it bisects the widest.
+  virtual int split_axis(const Cell& /*cell*/) { return -1; }
 };
 
 struct Exploration {
