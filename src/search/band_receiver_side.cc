@@ -2,6 +2,7 @@
 // signal by signal with the certified band test (band_test.h).
 #include "search/band_contractor.h"
 #include "search/band_smear.h"
+#include "search/smear.h"
 #include "search/band_test.h"
 #include "search/search_side.h"
 
@@ -25,9 +26,6 @@ constexpr double kEnoughShrink = 0.75;    // another round only if the widths' s
 constexpr double kRefreshRegions = 4;
 constexpr double kBackOff = 16;           // after a round that gains nothing, wait until the radius is this much smaller
 constexpr std::size_t kRegionSlots = 5;   // x_lo, x_hi, y_lo, y_hi, radius of the cell enclosed at
-// Smear bisection picks among the coordinates at least this share of the widest one (4 and 16
-// gave the same node counts on the paper's protocol; 2 a tenth more).
-constexpr double kSmearRatio = 4;
 
 
 class BandReceiverSide;
@@ -147,8 +145,8 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
   return true;
 }
 
-// Where the signals' conditions vary most over the cell (smear times width), among the
-// coordinates not much narrower than the widest; from the sources found in may_hold_solution.
+// Where the signals' conditions vary most over the cell (smear.h), from the sources found in
+// may_hold_solution.
 int BandCellTest::split_axis(const Cell& cell) {
   if (!side_.smears()) return -1;
   const std::vector<SignalData>& signals = side_.signals();
@@ -156,17 +154,7 @@ int BandCellTest::split_axis(const Cell& cell) {
   for (std::size_t j = 0; j < signals.size(); ++j) {
     if (!std::isnan(sources_[2 * j])) add_smear(signals[j], boxes_, sources_[2 * j], sources_[2 * j + 1], &smear_);
   }
-  int axis = -1;
-  double widest = 0;
-  for (std::size_t k = 0; k < cell.lo.size(); ++k) widest = std::max(widest, cell.hi[k] - cell.lo[k]);
-  double best = 0;
-  for (std::size_t k = 0; k < cell.lo.size(); ++k) {
-    const double w = cell.hi[k] - cell.lo[k];
-    if (w * kSmearRatio < widest || !(smear_[k] * w > best)) continue;
-    best = smear_[k] * w;
-    axis = static_cast<int>(k);
-  }
-  return axis;
+  return smear_axis(cell, smear_);
 }
 
 bool BandCellTest::narrow(Cell& cell) {

@@ -27,13 +27,16 @@ class Side {
   virtual std::vector<std::string> variables() const = 0;
 };
 
-// TDOA receivers, tested signal by signal with hyperbolic bands around a focus. With `narrow`,
-// cells are also narrowed by interval Newton steps before they are split (band_contractor.h); with
-// `smear`, the test asks the engine to bisect where the signals' conditions vary most.
+// How the default strategy treats a cell of the band side: `narrow`: narrow it by interval Newton
+// steps before it is split (band_contractor.h); `smear`: ask the engine to bisect where the
+// signals' conditions vary most (band_smear.h) rather than the widest coordinate. (Smear on the
+// ring sides was tried: more nodes for TDOA senders, little either way for TOA; see SENDERS.md.)
 struct BandSideOptions {
   bool narrow = false;
   bool smear = false;
 };
+
+// TDOA receivers, tested signal by signal with hyperbolic bands around a focus.
 std::unique_ptr<Side> make_band_receiver_side(const Instance& instance, double eps, double extent,
                                               const BandSideOptions& options = {});
 
