@@ -1,10 +1,11 @@
 // The receiver side for TDOA data: receiver coordinates in the gauge frame, each cell tested
-// signal by signal with the certified band test (band_test.h).
+// signal by signal with the certified band test (band_test.h), narrowed (band_contractor.h) and
+// split where the signals' conditions vary most (band_smear.h).
 #include "search/band_contractor.h"
 #include "search/band_smear.h"
-#include "search/smear.h"
 #include "search/band_test.h"
 #include "search/search_side.h"
+#include "search/smear.h"
 
 #include <Eigen/Dense>
 
@@ -26,7 +27,6 @@ constexpr double kEnoughShrink = 0.75;    // another round only if the widths' s
 constexpr double kRefreshRegions = 4;
 constexpr double kBackOff = 16;           // after a round that gains nothing, wait until the radius is this much smaller
 constexpr std::size_t kRegionSlots = 5;   // x_lo, x_hi, y_lo, y_hi, radius of the cell enclosed at
-
 
 class BandReceiverSide;
 

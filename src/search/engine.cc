@@ -92,7 +92,7 @@ class Engine {
     return true;
   }
 
-  // Default strategy: depth-first, bisecting the widest coordinate.
+  // Default strategy: depth-first, bisecting the coordinate the test asks for, else the widest.
   void depth_first(Cell cell) {
     ThreadState& state = states_.local();
     if (!visit(cell, state)) return;

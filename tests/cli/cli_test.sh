@@ -104,6 +104,7 @@ expect 0 "^PASS" -- "$tdoa" verify "$data/unit-disc.csv" "$work/solved.json"
 # Narrowing makes a fine width cheap: exact data certified to 1e-7 with the verified solution.
 expect 0 "^UNIQUE: one cluster" -- "$tdoa" solve "$data/unit-disc.csv" --eps 1e-9 --width 1e-7 --max-nodes 200000 -q
 expect 0 "^UNIQUE: one cluster" -- "$tdoa" solve "$data/unit-disc.csv" --width 1e-3 --no-narrow -q
+expect 0 "^UNIQUE: one cluster" -- "$tdoa" solve "$data/unit-disc.csv" --width 1e-3 --no-smear -q
 # Clusters whose representatives fail at width 1e-3 are searched again finer and excluded.
 expect 0 "wrote" -- "$tdoa" simulate -m 5 --seed 5004 -o "$work/m5"
 expect 0 "^UNIQUE: one cluster; 4 unverified cluster.s. searched again down to width 0.000125, 4 excluded" -- \
