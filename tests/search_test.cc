@@ -2,8 +2,8 @@
 // enclosed), statuses, and determinism across strategies and thread counts.
 #include "search/band_contractor.h"
 #include "search/band_smear.h"
-#include "search/engine.h"
 #include "search/band_test.h"
+#include "search/engine.h"
 #include "search/search_side.h"
 #include "test_support.h"
 
@@ -499,37 +499,56 @@ TEST(ReceiverSearch, UniqueAndVerifiedOnTheBundledExample) {
   EXPECT_LE(result.clusters[0].representative.max_residual, 1e-9);
 }
 
-// The closed-form smear of a signal heard by 4 receivers is |v_i u_i| / sum |v| per receiver
-// coordinate, with v the left null vector of the Jacobian rows (-u_i, 1) (here from an SVD).
-TEST(Smear, IsTheEliminatedConditionsGradient) {
-  std::mt19937_64 random(5);
-  std::uniform_real_distribution<double> coordinate(-1, 1);
-  for (int trial = 0; trial < 50; ++trial) {
-    std::vector<double> lo(5), hi(5);
-    for (std::size_t k = 0; k < 5; ++k) lo[k] = hi[k] = coordinate(random);
-    const std::vector<ReceiverBox> boxes = cell_boxes(lo, hi, 4);
-    const double sx = coordinate(random), sy = coordinate(random);
-    SignalData signal = signal_of({0, 0, 0, 0});
-    std::vector<double> smear(5, 0.0);
-    search::add_smear(signal, boxes, sx, sy, &smear);
-
+// The smear of one signal from an SVD: for each three-receiver base (the first three heard) plus
+// one more receiver, |v_i u_i| / sum |v| on receiver i's coordinates, with v the left null vector
+// of the Jacobian rows (-u_i, 1).
+std::vector<double> smear_by_svd(const std::vector<ReceiverBox>& boxes, const std::vector<int>& heard, double sx,
+                                 double sy, std::size_t dims) {
+  std::vector<double> expected(dims, 0.0);
+  for (std::size_t extra = 3; extra < heard.size(); ++extra) {
+    const int members[4] = {heard[0], heard[1], heard[2], heard[extra]};
     Eigen::Matrix<double, 4, 3> jacobian;
     Eigen::Matrix<double, 2, 4> unit;
     for (int i = 0; i < 4; ++i) {
-      const Eigen::Vector2d u = Eigen::Vector2d(boxes[static_cast<std::size_t>(i)].cx - sx,
-                                                boxes[static_cast<std::size_t>(i)].cy - sy).normalized();
+      const ReceiverBox& b = boxes[static_cast<std::size_t>(members[i])];
+      const Eigen::Vector2d u = Eigen::Vector2d(b.cx - sx, b.cy - sy).normalized();
       unit.col(i) = u;
       jacobian.row(i) << -u.x(), -u.y(), 1;
     }
     const Eigen::Vector4d v = Eigen::JacobiSVD<Eigen::MatrixXd>(jacobian, Eigen::ComputeFullU).matrixU().col(3);
     EXPECT_LT((v.transpose() * jacobian).norm(), 1e-12);
-    std::vector<double> expected(5, 0.0);
-    for (int i = 1; i < 4; ++i) {
+    for (int i = 0; i < 4; ++i) {
       const double weight = std::abs(v(i)) / v.cwiseAbs().sum();
-      expected[static_cast<std::size_t>(search::gauge_x_index(i))] = weight * std::abs(unit(0, i));
-      if (const int y = search::gauge_y_index(i); y >= 0) expected[static_cast<std::size_t>(y)] = weight * std::abs(unit(1, i));
+      if (const int x = search::gauge_x_index(members[i]); x >= 0) expected[static_cast<std::size_t>(x)] += weight * std::abs(unit(0, i));
+      if (const int y = search::gauge_y_index(members[i]); y >= 0) expected[static_cast<std::size_t>(y)] += weight * std::abs(unit(1, i));
     }
-    for (std::size_t k = 0; k < 5; ++k) EXPECT_NEAR(smear[k], expected[k], 1e-9) << "trial " << trial << " coordinate " << k;
+  }
+  return expected;
+}
+
+// The closed-form smear (3 x 3 cofactors) against an SVD's null vectors, for signals heard by all
+// of 4 or 5 receivers and by 4 of 5 (receiver 2 missing: its coordinate gets nothing).
+TEST(Smear, IsTheEliminatedConditionsGradient) {
+  std::mt19937_64 random(5);
+  std::uniform_real_distribution<double> coordinate(-1, 1);
+  const std::vector<std::vector<int>> cases = {{0, 1, 2, 3}, {0, 1, 2, 3, 4}, {0, 2, 3, 4}};
+  for (int trial = 0; trial < 60; ++trial) {
+    const std::vector<int>& heard = cases[static_cast<std::size_t>(trial % 3)];
+    const int n = heard.back() + 1;
+    const std::size_t dims = static_cast<std::size_t>(2 * n - 3);
+    std::vector<double> lo(dims), hi(dims);
+    for (std::size_t k = 0; k < dims; ++k) lo[k] = hi[k] = coordinate(random);
+    const std::vector<ReceiverBox> boxes = cell_boxes(lo, hi, n);
+    const double sx = coordinate(random), sy = coordinate(random);
+    SignalData signal;
+    for (const int i : heard) signal.heard.push_back(i), signal.time.push_back(0), signal.range.push_back(0);
+    std::vector<double> smear(dims, 0.0);
+    search::add_smear(signal, boxes, sx, sy, &smear);
+    const std::vector<double> expected = smear_by_svd(boxes, heard, sx, sy, dims);
+    for (std::size_t k = 0; k < dims; ++k) EXPECT_NEAR(smear[k], expected[k], 1e-9) << "trial " << trial << " coordinate " << k;
+    if (heard[1] == 2) {
+      EXPECT_EQ(smear[0], 0.0);  // x2: receiver 2 did not hear it
+    }
   }
   // Three receivers leave no condition once source and emission are eliminated.
   std::vector<double> smear(5, 0.0);
