@@ -702,6 +702,30 @@ TEST(ReceiverSearch, NodeLimitGivesIncompleteWithOpenCells) {
   EXPECT_EQ(search_receivers(instance, options).status, SearchStatus::kIncomplete);
 }
 
+// A stopped breadth-first search reports what is undecided coarsely (a cell whose children were
+// not all tested, as one box), and still covers the truth: with solution boxes and open cells
+// together.
+TEST(ReceiverSearch, StoppedPaperStrategyReportsFewOpenCellsThatCoverTheTruth) {
+  SimulationOptions simulation;
+  simulation.signals = 5;
+  simulation.seed = 5097;
+  const Simulation s = simulate(simulation);
+  for (const std::int64_t limit : {5000, 40000, 150000}) {
+    SearchOptions options;
+    options.eps = 1e-9;
+    options.width = 1e-3;
+    options.strategy = SearchStrategy::kPaper;
+    options.max_nodes = limit;
+    options.keep_boxes = true;
+    const SearchResult result = search_receivers(s.instance, options);
+    ASSERT_EQ(result.status, SearchStatus::kIncomplete) << limit;
+    EXPECT_FALSE(result.open.empty());
+    // Listing each stopped cell's 2^5 children instead would give more open boxes than nodes.
+    EXPECT_LE(static_cast<std::int64_t>(result.open.size()), result.nodes) << limit;
+    EXPECT_TRUE(encloses(result, truth_coordinates(s.truth))) << limit;
+  }
+}
+
 TEST(ReceiverSearch, ValidatesOptions) {
   const Instance instance = read_instance(std::string(TDOA_DATA_DIR) + "/room.csv");  // 3-D
   EXPECT_NE(SearchOptions{}.validate(instance).find("plane"), std::string::npos);

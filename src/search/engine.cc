@@ -45,18 +45,24 @@ class Engine {
           state.test = make_test();
           return state; }) {}
 
+  // Whether a limit is reached with `total` nodes and `boxes` boxes held; sets stop_ if so.
+  bool limit_reached(std::int64_t total, std::int64_t boxes, double elapsed) {
+    if ((options_.max_nodes > 0 && total >= options_.max_nodes) || elapsed >= options_.max_seconds ||
+        boxes * box_bytes_ >= options_.max_memory || (options_.cancel && options_.cancel->load())) {
+      stop_.store(true);
+    }
+    return stop_.load();
+  }
+
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
   bool should_stop(ThreadState& state) {
     if (stop_.load(std::memory_order_relaxed)) return true;
     if (++state.unreported < kCheckEvery) return false;
     const std::int64_t total = nodes_.fetch_add(state.unreported, std::memory_order_relaxed) + state.unreported;
     state.unreported = 0;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const std::int64_t memory = boxes_kept_.load(std::memory_order_relaxed) * box_bytes_;
-    if ((options_.max_nodes > 0 && total >= options_.max_nodes) || elapsed >= options_.max_seconds ||
-        memory >= options_.max_memory || (options_.cancel && options_.cancel->load())) {
-      stop_.store(true);
-      return true;
-    }
+    const double elapsed = this->elapsed();
+    if (limit_reached(total, boxes_kept_.load(std::memory_order_relaxed), elapsed)) return true;
     if (options_.progress && elapsed - last_report_.load() >= options_.progress_interval) {
       std::lock_guard<std::mutex> lock(report_mutex_);
       if (elapsed - last_report_.load() >= options_.progress_interval) {
@@ -72,30 +78,34 @@ class Engine {
     return false;
   }
 
-  // One node of either strategy: true if the cell is to be split, false if it is settled (pruned,
-  // kept as a solution box, or left open because the search is stopping).
-  bool visit(Cell& cell, ThreadState& state) {
+  enum class Visit : char {
+    kSplit,    // to be split
+    kSettled,  // pruned, or kept as a solution box
+    kStopped,  // not tested: the search is stopping (the caller reports it as open)
+  };
+
+  // One node of either strategy.
+  Visit visit(Cell& cell, ThreadState& state) {
     open_now_.fetch_sub(1, std::memory_order_relaxed);
-    if (should_stop(state)) {
-      state.open.push_back(box_of(cell));
-      return false;
-    }
+    if (should_stop(state)) return Visit::kStopped;
     ++state.nodes;
-    if (!state.test->may_hold_solution(cell, &state.uncertified)) return false;
+    if (!state.test->may_hold_solution(cell, &state.uncertified)) return Visit::kSettled;
     const double w = half_width(cell);
     state.smallest = std::min(state.smallest, w);
     if (w <= width_) {
       state.leaves.push_back(box_of(cell));
       boxes_kept_.fetch_add(1, std::memory_order_relaxed);
-      return false;
+      return Visit::kSettled;
     }
-    return true;
+    return Visit::kSplit;
   }
 
   // Default strategy: depth-first, bisecting the coordinate the test asks for, else the widest.
   void depth_first(Cell cell) {
     ThreadState& state = states_.local();
-    if (!visit(cell, state)) return;
+    const Visit outcome = visit(cell, state);
+    if (outcome == Visit::kStopped) state.open.push_back(box_of(cell));
+    if (outcome != Visit::kSplit) return;
     note_open(open_now_.fetch_add(2, std::memory_order_relaxed) + 2);
     std::size_t axis = 0;
     for (std::size_t k = 1; k < cell.lo.size(); ++k) {
@@ -119,36 +129,65 @@ class Engine {
     }
   }
 
-  // The paper's strategy: breadth-first, every coordinate halved at once.
+  // The paper's strategy: breadth-first, every coordinate halved at once. A stop reports what is
+  // undecided coarsely rather than box by box: a cell of the previous level whose children were
+  // not all tested is open as a whole (it covers them), and if the stop comes between levels the
+  // cells to be split are open rather than their 2^d children each. So a limit does not wait
+  // for millions of boxes to be listed.
   void breadth_first(std::vector<Cell> level) {
+    std::vector<Cell> parents;  // the previous level's split cells; parent p's children are level[p * 2^d, ...]
     while (!level.empty()) {
       open_now_.store(static_cast<std::int64_t>(level.size()));
       note_open(static_cast<std::int64_t>(level.size()));
       boxes_kept_.store(static_cast<std::int64_t>(level.size()) + leaves_so_far());
-      std::vector<std::vector<Cell>> children(level.size());
+      std::vector<Visit> outcome(level.size());
       tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t index) {
-        Cell& cell = level[index];
-        if (!visit(cell, states_.local())) return;
-        const std::size_t d = cell.lo.size();
-        for (std::size_t corner = 0; corner < (std::size_t{1} << d); ++corner) {
-          Cell child = cell;
+        outcome[index] = visit(level[index], states_.local());
+      });
+      const std::size_t d = level.front().lo.size();
+      const std::size_t fan = std::size_t{1} << d;
+      std::int64_t split = 0;
+      for (const Visit v : outcome) split += v == Visit::kSplit ? 1 : 0;
+      // Before the next level is made: would it break a limit?
+      if (!stop_.load()) {
+        limit_reached(nodes_so_far(), split * static_cast<std::int64_t>(fan) + leaves_so_far(), elapsed());
+      }
+      if (stop_.load()) {
+        std::vector<Box>& open = states_.local().open;
+        const std::size_t group = parents.empty() ? 1 : fan;  // the roots have no parents
+        for (std::size_t first = 0; first < level.size(); first += group) {
+          bool untested = false;
+          for (std::size_t k = first; k < first + group; ++k) untested = untested || outcome[k] == Visit::kStopped;
+          if (untested && !parents.empty()) {
+            open.push_back(box_of(parents[first / fan]));
+            continue;
+          }
+          for (std::size_t k = first; k < first + group; ++k) {
+            if (outcome[k] != Visit::kSettled) open.push_back(box_of(level[k]));
+          }
+        }
+        break;
+      }
+      std::vector<std::size_t> to_split;
+      for (std::size_t index = 0; index < level.size(); ++index) {
+        if (outcome[index] == Visit::kSplit) to_split.push_back(index);
+      }
+      std::vector<Cell> next(to_split.size() * fan);
+      tbb::parallel_for(std::size_t{0}, to_split.size(), [&](std::size_t p) {
+        const Cell& cell = level[to_split[p]];
+        for (std::size_t corner = 0; corner < fan; ++corner) {
+          Cell& child = next[p * fan + corner];
+          child = cell;
           child.depth = cell.depth + 1;
           for (std::size_t k = 0; k < d; ++k) {
             const double middle = 0.5 * (cell.lo[k] + cell.hi[k]);
             if (corner >> k & 1) child.lo[k] = middle;
             else child.hi[k] = middle;
           }
-          children[index].push_back(std::move(child));
         }
       });
-      std::vector<Cell> next;
-      for (auto& group : children) {
-        for (auto& child : group) next.push_back(std::move(child));
-      }
-      if (stop_.load()) {
-        for (const Cell& cell : next) states_.local().open.push_back(box_of(cell));
-        break;
-      }
+      parents.clear();
+      for (const std::size_t index : to_split) parents.push_back(std::move(level[index]));
       level = std::move(next);
     }
   }
@@ -159,6 +198,12 @@ class Engine {
     std::int64_t seen = max_open_.load(std::memory_order_relaxed);
     while (count > seen && !max_open_.compare_exchange_weak(seen, count, std::memory_order_relaxed)) {
     }
+  }
+
+  std::int64_t nodes_so_far() {
+    std::int64_t count = 0;
+    for (const ThreadState& state : states_) count += state.nodes;
+    return count;
   }
 
   std::int64_t leaves_so_far() {
