@@ -148,8 +148,8 @@ class Engine {
       const std::size_t fan = std::size_t{1} << d;
       std::int64_t split = 0;
       for (const Visit v : outcome) split += v == Visit::kSplit ? 1 : 0;
-      // Before the next level is made: would it break a limit?
-      if (!stop_.load()) {
+      // Before the next level is made, if there is one: would it break a limit?
+      if (split > 0 && !stop_.load()) {
         limit_reached(nodes_so_far(), split * static_cast<std::int64_t>(fan) + leaves_so_far(), elapsed());
       }
       if (stop_.load()) {
