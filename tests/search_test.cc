@@ -578,8 +578,7 @@ TEST(Engine, TakesTheSidesSplitWhileItIsAboveTheWidth) {
   root.lo = {0, 0};
   root.hi = {4, 1};
   std::vector<search::Cell> seen;
-  SearchOptions options;
-  options.threads = 1;
+  const SearchOptions options;
   const search::Exploration result = search::explore(
       root, [&seen] { return std::make_unique<SplitSecondCoordinate>(&seen); }, options, 0.25, 1,
       std::chrono::steady_clock::now());

@@ -133,10 +133,13 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
     if (certainly_outside_extent(boxes_[static_cast<std::size_t>(i)], side_.problem().extent)) return false;
   }
   const std::vector<SignalData>& signals = side_.signals();
-  sources_.assign(2 * signals.size(), std::nan(""));
+  const bool smears = side_.smears();
+  if (smears) sources_.assign(2 * signals.size(), std::nan(""));
   for (std::size_t j = 0; j < signals.size(); ++j) {
     const Verdict verdict = tester_.test(signals[j], boxes_, &cell.witness[j]);
-    if (verdict == Verdict::kFeasible) sources_[2 * j] = tester_.last_source_x(), sources_[2 * j + 1] = tester_.last_source_y();
+    if (smears && verdict == Verdict::kFeasible) {
+      sources_[2 * j] = tester_.last_source_x(), sources_[2 * j + 1] = tester_.last_source_y();
+    }
     if (verdict != Verdict::kEmpty) continue;
     if (tester_.certify_last_empty(signals[j], boxes_)) return false;
     ++*uncertified;

@@ -146,11 +146,14 @@ class Engine {
       });
       const std::size_t d = level.front().lo.size();
       const std::size_t fan = std::size_t{1} << d;
-      std::int64_t split = 0;
-      for (const Visit v : outcome) split += v == Visit::kSplit ? 1 : 0;
+      std::vector<std::size_t> to_split;
+      for (std::size_t index = 0; index < level.size(); ++index) {
+        if (outcome[index] == Visit::kSplit) to_split.push_back(index);
+      }
       // Before the next level is made, if there is one: would it break a limit?
-      if (split > 0 && !stop_.load()) {
-        limit_reached(nodes_so_far(), split * static_cast<std::int64_t>(fan) + leaves_so_far(), elapsed());
+      if (!to_split.empty() && !stop_.load()) {
+        const auto next_size = static_cast<std::int64_t>(to_split.size() * fan);
+        limit_reached(nodes_so_far(), next_size + leaves_so_far(), elapsed());
       }
       if (stop_.load()) {
         std::vector<Box>& open = states_.local().open;
@@ -167,10 +170,6 @@ class Engine {
           }
         }
         break;
-      }
-      std::vector<std::size_t> to_split;
-      for (std::size_t index = 0; index < level.size(); ++index) {
-        if (outcome[index] == Visit::kSplit) to_split.push_back(index);
       }
       std::vector<Cell> next(to_split.size() * fan);
       tbb::parallel_for(std::size_t{0}, to_split.size(), [&](std::size_t p) {
