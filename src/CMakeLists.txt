@@ -18,6 +18,7 @@ add_library(tdoa
   search/search_side.cc
   search/band_test.cc
   search/band_certificate.cc
+  search/band_exact.cc
   search/band_contractor.cc
   search/band_receiver_side.cc
   search/band_smear.cc
@@ -67,6 +68,8 @@ target_compile_definitions(tdoa PRIVATE TDOA_VERSION_STRING="${PROJECT_VERSION}"
 target_link_libraries(tdoa
   PUBLIC Eigen3::Eigen
   PRIVATE TBB::tbb
+  # The certificate's exact fallback (CORE::Expr, band_exact.cc).
+  PRIVATE gmp mpfr
   # Header-only and used only inside the library: not part of the installed interface.
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:tdoa_warnings>)
 set_target_properties(tdoa PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

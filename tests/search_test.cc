@@ -138,6 +138,83 @@ TEST(BandTest, NeverPrunesWhatBruteForceExplains) {
   EXPECT_GT(feasible, 100);
 }
 
+// The certificate against exact arithmetic (CORE::Expr, band_exact.h): every proof the intervals
+// confirm, exact arithmetic confirms too (it is never weaker), and nothing it confirms is
+// explained by a brute-force source.
+TEST(BandTest, ExactArithmeticConfirmsEveryIntervalCertificate) {
+  std::mt19937 engine(13);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  BandProblem problem;
+  problem.eps = 1e-3;
+  problem.extent = 3;
+  problem.exact_fallback = false;  // the intervals alone
+  BandTester tester(problem);
+  int confirmed = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    std::vector<ReceiverBox> boxes = {point_box(0, 0)};
+    for (int i = 1; i < 4; ++i) boxes.push_back(point_box(unit(engine), unit(engine), 0.02 * std::abs(unit(engine))));
+    const double sx = unit(engine), sy = unit(engine);
+    std::vector<double> times;
+    for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy) + 0.05 * unit(engine));
+    const SignalData signal = signal_of(times);
+    double witness = 0.5;
+    if (tester.test(signal, boxes, &witness) != Verdict::kEmpty) continue;
+    const bool by_intervals = tester.certify_last_empty(signal, boxes);
+    const bool exactly = tester.certify_last_empty_exactly(signal, boxes);
+    if (by_intervals) {
+      EXPECT_TRUE(exactly) << "trial " << trial;
+    }
+    if (exactly) {
+      ++confirmed;
+      EXPECT_FALSE(brute_force_feasible(boxes, signal, problem.extent, problem.eps)) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(confirmed, 20);
+}
+
+// At the critical eps: just below the smallest eps at which the double test still finds a source,
+// the data are barely unexplainable and every "empty" must be confirmed in intervals and in exact
+// arithmetic alike; at and above it nothing is pruned.
+TEST(BandTest, TiesAtTheCriticalEps) {
+  const std::vector<ReceiverBox> boxes = {point_box(0, 0), point_box(1, 0), point_box(0, 1), point_box(1.1, 0.9)};
+  std::vector<double> times;
+  for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - 0.3, b.cy - 2.0) + 0.5);
+  times[3] += 0.01;  // no source explains the signal exactly: the critical eps is about 1e-3
+  const SignalData signal = signal_of(times);
+  auto verdict_at = [&](double eps, bool* intervals, bool* exactly) {
+    BandProblem problem;
+    problem.eps = eps;
+    problem.extent = 10;
+    problem.exact_fallback = false;
+    BandTester tester(problem);
+    double witness = 0.5;
+    const Verdict verdict = tester.test(signal, boxes, &witness);
+    if (verdict == Verdict::kEmpty) {
+      *intervals = tester.certify_last_empty(signal, boxes);
+      *exactly = tester.certify_last_empty_exactly(signal, boxes);
+    }
+    return verdict;
+  };
+  bool intervals = false, exactly = false;
+  double empty = 0, found = 0.01;  // bisection on eps between an empty and a feasible verdict
+  ASSERT_EQ(verdict_at(empty + 1e-6, &intervals, &exactly), Verdict::kEmpty);
+  ASSERT_EQ(verdict_at(found, &intervals, &exactly), Verdict::kFeasible);
+  while (true) {
+    const double middle = 0.5 * (empty + found);
+    if (middle == empty || middle == found) break;
+    (verdict_at(middle, &intervals, &exactly) == Verdict::kEmpty ? empty : found) = middle;
+  }
+  EXPECT_NEAR(empty, 1.05e-3, 1e-4);
+  for (const double gap : {1e-6, 1e-10, 1e-14, 0.0}) {
+    intervals = exactly = false;
+    ASSERT_EQ(verdict_at(empty * (1 - gap), &intervals, &exactly), Verdict::kEmpty) << gap;
+    EXPECT_TRUE(intervals) << gap;
+    EXPECT_TRUE(exactly) << gap;
+    EXPECT_FALSE(brute_force_feasible(boxes, signal, 10, empty * (1 - gap))) << gap;
+  }
+  EXPECT_NE(verdict_at(found, &intervals, &exactly), Verdict::kEmpty);
+}
+
 // Wide receiver boxes, as near the root of a search: the bands leave long thin sectors, which the
 // test splits along their rays as well as across. An empty verdict that is certified must leave
 // no source anywhere, whichever way the sectors were cut.

@@ -1,6 +1,7 @@
 // The certificate behind every pruned box: the emptiness proof of the fast test, re-checked in
 // interval arithmetic under protected rounding (CGAL::Interval_nt). This is the only translation
 // unit of the search that includes CGAL; it is compiled with -frounding-math.
+#include "search/band_exact.h"
 #include "search/band_kernel.h"
 #include "search/band_linear.h"
 #include "search/band_test.h"
@@ -18,6 +19,9 @@ Interval radius_interval(double x_lo, double x_hi, double y_lo, double y_hi, dou
 }
 
 constexpr int kExtraDepth = 6;  // a leaf the intervals cannot decide is split this much further
+// Pieces still undecided then go to exact arithmetic (band_exact.h), unless there are more than
+// this many: exact evaluation costs up to milliseconds a piece, and the box is kept instead.
+constexpr std::size_t kMaxExactPieces = 16;
 
 }  // namespace
 
@@ -35,63 +39,20 @@ bool certainly_outside_extent(const ReceiverBox& box, double extent) {
 
 namespace {
 
-// A signal's bands and members in interval arithmetic, with the unit conversion, c eps, the
-// ranges and the radii enclosed rigorously. Build and use under Protect_FPU_rounding.
-struct IntervalSignal {
-  std::vector<kernel::Band<Interval>> bands;
-  std::vector<kernel::Member<Interval>> members;
-  int count = 0;
-  double rho_max = 0;
-};
+using IntervalSignal = KernelSignal<Interval>;
 
+// The signal in interval arithmetic (band_signal.h), each box's radius rounded up. Build and use
+// under Protect_FPU_rounding.
 IntervalSignal interval_signal(const BandProblem& problem, const SignalData& signal,
                                const std::vector<ReceiverBox>& boxes) {
-  const Interval c = speed_per_unit(problem);
-  const Interval eps_len = c * Interval(problem.eps);
-  auto radius = [&](int receiver) {
-    const ReceiverBox& box = boxes[static_cast<std::size_t>(receiver)];
+  return kernel_signal<IntervalOps>(problem, signal, boxes, [](const ReceiverBox& box) {
     return radius_interval(box.x_lo, box.x_hi, box.y_lo, box.y_hi, box.cx, box.cy);
-  };
-  const int focus_index = signal.heard[0];
-  const ReceiverBox& focus = boxes[static_cast<std::size_t>(focus_index)];
-  const Interval focus_radius = radius(focus_index);
-  const Interval focus_range = c * Interval(signal.time[0]);
-
-  IntervalSignal result;
-  result.count = static_cast<int>(signal.heard.size()) - 1;
-  result.members.resize(signal.heard.size());
-  for (std::size_t k = 0; k < signal.heard.size(); ++k) {
-    const ReceiverBox& box = boxes[static_cast<std::size_t>(signal.heard[k])];
-    result.members[k] = {Interval(box.cx), Interval(box.cy), Interval(box.x_lo), Interval(box.x_hi),
-                         Interval(box.y_lo), Interval(box.y_hi), c * Interval(signal.time[k]), eps_len,
-                         radius(signal.heard[k])};
-  }
-  result.bands.resize(static_cast<std::size_t>(result.count));
-  for (int k = 0; k < result.count; ++k) {
-    const int receiver = signal.heard[static_cast<std::size_t>(k) + 1];
-    const ReceiverBox& other = boxes[static_cast<std::size_t>(receiver)];
-    kernel::Band<Interval>& band = result.bands[static_cast<std::size_t>(k)];
-    band.cx = Interval(other.cx) - focus.cx;
-    band.cy = Interval(other.cy) - focus.cy;
-    band.squared = CGAL::square(band.cx) + CGAL::square(band.cy);
-    band.norm = CGAL::sqrt(band.squared);
-    const Interval delta = c * Interval(signal.time[static_cast<std::size_t>(k) + 1]) - focus_range;
-    const Interval tolerance = 2 * eps_len + radius(receiver) + focus_radius;
-    band.a = delta - tolerance;
-    band.b = delta + tolerance;
-  }
-  result.rho_max = problem.extent;
-  if (focus_index != 0) {
-    result.rho_max = (Interval(problem.extent) +
-                      CGAL::sqrt(CGAL::square(Interval(focus.cx)) + CGAL::square(Interval(focus.cy))) + focus_radius)
-                         .sup();
-  }
-  return result;
+  });
 }
 
 // Re-checks the cones in intervals (bands, box test and linear relaxation, whose half-planes
 // `guide`, the members in double, picks), splitting a piece they cannot decide up to kExtraDepth
-// more times; calls undecided(t0, t1) for each piece still undecided then, and stops if it says
+// more times; calls undecided(piece) for each piece still undecided then, and stops if it says
 // false.
 template <class Cones, class Undecided>
 void recheck_empty(const IntervalSignal& s, const kernel::Member<double>* guide, const Cones& cones,
@@ -111,7 +72,7 @@ void recheck_empty(const IntervalSignal& s, const kernel::Member<double>* guide,
       continue;
     }
     if (piece.extra >= kExtraDepth) {
-      if (!undecided(piece.t0, piece.t1)) return;
+      if (!undecided(ConePiece{piece.t0, piece.t1, piece.rho0, piece.rho1})) return;
       continue;
     }
     const double middle = 0.5 * (piece.t0 + piece.t1);
@@ -125,10 +86,22 @@ void recheck_empty(const IntervalSignal& s, const kernel::Member<double>* guide,
 bool BandTester::certify_last_empty(const SignalData& signal, const std::vector<ReceiverBox>& boxes) const {
   CGAL::Protect_FPU_rounding<true> protect;
   const IntervalSignal s = interval_signal(problem_, signal, boxes);
-  // Every leaf of the double proof must be empty for certain; undecided leaves get split a little.
-  bool certain = true;
-  recheck_empty(s, members_.data(), empty_leaves_, [&certain](double, double) { return certain = false; });
-  return certain;
+  // Every leaf of the double proof must be empty for certain; undecided leaves get split a little,
+  // and what the intervals still leave is decided in exact arithmetic.
+  std::vector<ConePiece> undecided;
+  recheck_empty(s, members_.data(), empty_leaves_, [&undecided](const ConePiece& piece) {
+    undecided.push_back(piece);
+    return undecided.size() <= kMaxExactPieces;
+  });
+  if (undecided.empty()) return true;
+  if (!problem_.exact_fallback || undecided.size() > kMaxExactPieces) return false;
+  return exactly_empty(problem_, signal, boxes, members_.data(), undecided);
+}
+
+bool BandTester::certify_last_empty_exactly(const SignalData& signal, const std::vector<ReceiverBox>& boxes) const {
+  std::vector<ConePiece> pieces;
+  for (const Cone& leaf : empty_leaves_) pieces.push_back({leaf.t0, leaf.t1, leaf.rho0, leaf.rho1});
+  return exactly_empty(problem_, signal, boxes, members_.data(), pieces);
 }
 
 RegionVerdict BandTester::certify_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes,
@@ -146,8 +119,8 @@ RegionVerdict BandTester::certify_region(const SignalData& signal, const std::ve
   };
   for (const Cone& leaf : open_leaves_) add(leaf.t0, leaf.t1);
   // An empty cone the intervals cannot decide adds its sector: the region stays an enclosure.
-  recheck_empty(s, members_.data(), empty_leaves_, [&add](double t0, double t1) {
-    add(t0, t1);
+  recheck_empty(s, members_.data(), empty_leaves_, [&add](const ConePiece& piece) {
+    add(piece.t0, piece.t1);
     return true;
   });
   // Sources lie within the extent of receiver 1, the origin.

@@ -74,7 +74,8 @@ struct Member {
 // near_i).
 template <class Ops, class NT, class Members>
 bool spread_is_empty(const Members& members, int count, double x_lo, double x_hi, double y_lo, double y_hi) {
-  double earliest_upper = kInfinity, latest_lower = -kInfinity;
+  // Compared in NT, so that exact arithmetic decides what rounding to doubles would not.
+  NT latest_lower, earliest_upper;
   for (int i = 0; i < count; ++i) {
     const auto& m = members[i];
     const NT gx = Ops::max(Ops::max(NT(x_lo) - m.x_hi, m.x_lo - x_hi), Ops::from(0));
@@ -83,9 +84,10 @@ bool spread_is_empty(const Members& members, int count, double x_lo, double x_hi
     const NT fy = Ops::max(m.y_hi - y_lo, NT(y_hi) - m.y_lo);
     const NT nearest = Ops::sqrt(gx * gx + gy * gy);
     const NT farthest = Ops::sqrt(fx * fx + fy * fy);
-    latest_lower = std::max(latest_lower, Ops::lower(members[i].d - members[i].tau - farthest));
-    earliest_upper = std::min(earliest_upper, Ops::upper(members[i].d + members[i].tau - nearest));
-    if (latest_lower > earliest_upper) return true;
+    const NT lower = m.d - m.tau - farthest, upper = m.d + m.tau - nearest;
+    latest_lower = i == 0 ? lower : Ops::max(latest_lower, lower);
+    earliest_upper = i == 0 ? upper : Ops::min(earliest_upper, upper);
+    if (Ops::certainly_less(earliest_upper, latest_lower)) return true;
   }
   return false;
 }

@@ -217,7 +217,7 @@ bool farkas_excludes(const LinearPiece<Ops, NT>& piece, const Farkas& f) {
 template <class Ops, class NT, class Bands, class Members>
 bool cone_is_empty_linear(const Bands& bands, int count, const Members& members, const Member<double>* guide,
                           double t0, double t1, double rho_min, double rho_max) {
-  double box[4];
+  double box[4] = {0, 0, 0, 0};
   if (!cone_sector<Ops, NT>(bands, count, members, t0, t1, rho_min, rho_max, box)) return true;
   if (spread_is_empty<Ops, NT>(members, count + 1, box[0], box[1], box[2], box[3])) return true;
   LinearPiece<DoubleOps, double> guess;

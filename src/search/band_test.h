@@ -25,6 +25,9 @@ struct BandProblem {
   double eps = 0;                     // time units
   double extent = 1;                  // sources lie within this distance of receiver 1
   double speed_per_unit = 1;          // double approximation of speed per time unit
+  // Certificates the intervals cannot decide are decided in exact arithmetic (band_exact.h);
+  // false keeps such boxes instead (for tests that compare the two).
+  bool exact_fallback = true;
 };
 
 // One signal: the receivers that heard it (the first is the focus) and their arrival times.
@@ -64,6 +67,10 @@ class BandTester {
   // under protected rounding, with data, tolerance and radii enclosed rigorously. Returns true
   // only if emptiness is certain.
   bool certify_last_empty(const SignalData& signal, const std::vector<ReceiverBox>& boxes) const;
+
+  // After test() returned kEmpty: every cone of that proof checked in exact arithmetic alone
+  // (band_exact.h), without the intervals first. For tests and diagnostics; slow.
+  bool certify_last_empty_exactly(const SignalData& signal, const std::vector<ReceiverBox>& boxes) const;
 
   // Encloses every source position that explains `signal` for some receiver positions in their
   // boxes: the cones of a double-precision pass (split until their sectors are about as wide as

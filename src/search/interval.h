@@ -3,6 +3,7 @@
 // translation units compiled with -frounding-math, and evaluate under Protect_FPU_rounding.
 #pragma once
 
+#include "search/band_signal.h"
 #include "search/band_test.h"
 
 #include <CGAL/Interval_nt.h>
@@ -31,15 +32,6 @@ struct IntervalOps {
 };
 
 // Length units per time unit, enclosed: the unit conversions (1e-3, 1/rate) are not doubles.
-inline Interval speed_per_unit(const BandProblem& problem) {
-  const Interval speed(problem.speed);
-  switch (problem.time_unit) {
-    case TimeUnit::kSeconds: return speed;
-    case TimeUnit::kMilliseconds: return speed / Interval(1000);
-    case TimeUnit::kMicroseconds: return speed / Interval(1000000);
-    case TimeUnit::kSamples: return speed / Interval(problem.sample_rate);
-  }
-  return speed;
-}
+inline Interval speed_per_unit(const BandProblem& problem) { return speed_per_unit_in<Interval>(problem); }
 
 }  // namespace tdoa::search
