@@ -24,6 +24,7 @@ add_library(tdoa
   search/band_smear.cc
   search/ring_test.cc
   search/ring_certificate.cc
+  search/ring_exact.cc
   search/ring_side.cc
   search/clusters.cc
   search/search.cc
@@ -68,7 +69,7 @@ target_compile_definitions(tdoa PRIVATE TDOA_VERSION_STRING="${PROJECT_VERSION}"
 target_link_libraries(tdoa
   PUBLIC Eigen3::Eigen
   PRIVATE TBB::tbb
-  # The certificate's exact fallback (CORE::Expr, band_exact.cc).
+  # The certificates' exact fallback (CORE::Expr: band_exact.cc, ring_exact.cc).
   PRIVATE gmp mpfr
   # Header-only and used only inside the library: not part of the installed interface.
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:tdoa_warnings>)

@@ -1,6 +1,7 @@
 // The sender side of the search and TOA data: the ring test against brute force and its
 // certificate, soundness for TDOA (m = 3) and TOA, agreement of the two sides, the automatic
 // choice of side, determinism.
+#include "search/ring_exact.h"
 #include "search/ring_test.h"
 #include "test_support.h"
 
@@ -80,12 +81,34 @@ TEST(RingTest, NeverPrunesWhatBruteForceExplainsAndCertifiesItsEmpties) {
       ++empty;
       EXPECT_FALSE(brute_force_feasible(rings, boxes, problem)) << "trial " << trial;
       EXPECT_TRUE(tester.certify_last_empty(rings, boxes)) << "trial " << trial;
+      EXPECT_TRUE(tester.certify_last_empty_exactly(rings, boxes)) << "trial " << trial;  // never weaker
     } else if (verdict == Verdict::kFeasible) {
       ++feasible;
     }
   }
   EXPECT_GT(empty, 20);  // both verdicts occur: the comparison is not vacuous
   EXPECT_GT(feasible, 20);
+}
+
+// Exact arithmetic decides what rounding cannot: the doubles 0.6 and 0.8 lie 4.4e-17 outside the
+// unit circle in squared distance, less than the rounding of any double product there (2.2e-16),
+// while the point (0, 1) lies exactly on it.
+TEST(RingTest, ExactArithmeticDecidesBelowTheRounding) {
+  RingProblem problem;
+  problem.eps = 0;
+  problem.extent = 10;
+  problem.bound = 10;
+  const std::vector<PointBox> centre = {box_around(0, 0, 0)};
+  const std::vector<Ring> unit_circle = {{0, 1.0, false}};
+  ASSERT_GT(0.6 * 0.6 + 0.8 * 0.8, 0.99);  // (the doubles nearest 0.6 and 0.8)
+  EXPECT_TRUE(exactly_outside(problem, unit_circle, centre, {{0.6, 1.0, 0.8, 1.0}}));
+  EXPECT_FALSE(exactly_outside(problem, unit_circle, centre, {{0.0, 1.0, 1.0, 2.0}}));  // touches: kept
+  EXPECT_FALSE(exactly_outside(problem, unit_circle, centre, {{0.5, 1.0, 0.8, 1.0}}));  // crosses
+  // Inner radii: the quad [0, 0.3] x [0, 0.4] stays within the circle of radius 0.6, so it lies
+  // outside that ring (eps 0); its far corner, the doubles nearest (0.3, 0.4), reaches just past
+  // 0.5, so it meets the circle of radius 0.5.
+  EXPECT_TRUE(exactly_outside(problem, {{0, 0.6, false}}, centre, {{0.0, 0.3, 0.0, 0.4}}));
+  EXPECT_FALSE(exactly_outside(problem, {{0, 0.5, false}}, centre, {{0.0, 0.3, 0.0, 0.4}}));
 }
 
 TEST(RingTest, DegenerateRings) {

@@ -64,8 +64,9 @@ class BandTester {
   Verdict test(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness);
 
   // After test() returned kEmpty: re-checks every cone of that proof in interval arithmetic
-  // under protected rounding, with data, tolerance and radii enclosed rigorously. Returns true
-  // only if emptiness is certain.
+  // under protected rounding, with data, tolerance and radii enclosed rigorously, and what the
+  // intervals cannot decide in exact arithmetic (band_exact.h) unless problem.exact_fallback is
+  // false. Returns true only if emptiness is certain.
   bool certify_last_empty(const SignalData& signal, const std::vector<ReceiverBox>& boxes) const;
 
   // After test() returned kEmpty: every cone of that proof checked in exact arithmetic alone

@@ -1,7 +1,9 @@
 // The certificate behind every box the ring sides prune: each quadrant of the fast test's proof
 // re-checked in interval arithmetic under protected rounding (CGAL::Interval_nt), with the unit
-// conversion, c eps and the offsets enclosed. Compiled with -frounding-math.
+// conversion, c eps and the offsets enclosed, and what they cannot decide in exact arithmetic
+// (ring_exact.h). Compiled with -frounding-math.
 #include "search/interval.h"
+#include "search/ring_exact.h"
 #include "search/ring_kernel.h"
 #include "search/ring_test.h"
 
@@ -12,6 +14,9 @@ namespace tdoa::search {
 namespace {
 
 constexpr int kExtraDepth = 4;  // a quadrant the intervals cannot decide is split this much further
+// Quadrants still undecided then go to exact arithmetic (ring_exact.h), unless there are more
+// than this many: the box is kept instead.
+constexpr std::size_t kMaxExactPieces = 16;
 
 }  // namespace
 
@@ -37,23 +42,36 @@ bool RingTester::certify_last_empty(const std::vector<Ring>& rings, const std::v
   };
   std::vector<Piece> pieces;
   for (const Quad& q : empty_leaves_) pieces.push_back({q.x_lo, q.x_hi, q.y_lo, q.y_hi, 0});
+  std::vector<QuadPiece> undecided;
   while (!pieces.empty()) {
     const Piece q = pieces.back();
     pieces.pop_back();
     bool outside = false;
     for (std::size_t k = 0; k < rings.size() && !outside; ++k) {
-      outside = kernel::quad_outside_ring<IntervalOps, Interval>(
-          q.x_lo, q.x_hi, q.y_lo, q.y_hi, boxes[static_cast<std::size_t>(rings[k].point)], lo[k], hi[k]);
+      outside = kernel::quad_outside_ring<IntervalOps, Interval>(q.x_lo, q.x_hi, q.y_lo, q.y_hi,
+                                                                 boxes[static_cast<std::size_t>(rings[k].point)],
+                                                                 Interval(lo[k]), Interval(hi[k]));
     }
     if (outside) continue;
-    if (q.extra >= kExtraDepth) return false;
+    if (q.extra >= kExtraDepth) {
+      // Left to exact arithmetic, unless there are too many such pieces.
+      undecided.push_back({q.x_lo, q.x_hi, q.y_lo, q.y_hi});
+      if (undecided.size() > kMaxExactPieces) return false;
+      continue;
+    }
     const double mx = 0.5 * (q.x_lo + q.x_hi), my = 0.5 * (q.y_lo + q.y_hi);
     pieces.push_back({q.x_lo, mx, q.y_lo, my, q.extra + 1});
     pieces.push_back({mx, q.x_hi, q.y_lo, my, q.extra + 1});
     pieces.push_back({q.x_lo, mx, my, q.y_hi, q.extra + 1});
     pieces.push_back({mx, q.x_hi, my, q.y_hi, q.extra + 1});
   }
-  return true;
+  return undecided.empty() || (problem_.exact_fallback && exactly_outside(problem_, rings, boxes, undecided));
+}
+
+bool RingTester::certify_last_empty_exactly(const std::vector<Ring>& rings, const std::vector<PointBox>& boxes) const {
+  std::vector<QuadPiece> pieces;
+  for (const Quad& q : empty_leaves_) pieces.push_back({q.x_lo, q.x_hi, q.y_lo, q.y_hi});
+  return exactly_outside(problem_, rings, boxes, pieces);
 }
 
 bool certainly_apart(const PointBox& a, const PointBox& b, double distance) {

@@ -44,7 +44,13 @@ class RingTester {
 
   // After test() returned kEmpty: re-checks every quadrant of that proof in interval arithmetic
   // under protected rounding, with data and tolerance enclosed rigorously. True only if certain.
+  // Quadrants the intervals cannot decide are re-checked in exact arithmetic (ring_exact.h)
+  // unless problem.exact_fallback is false.
   bool certify_last_empty(const std::vector<Ring>& rings, const std::vector<PointBox>& boxes) const;
+
+  // After test() returned kEmpty: every quadrant of that proof checked in exact arithmetic alone,
+  // without the intervals first. For tests and diagnostics; slow.
+  bool certify_last_empty_exactly(const std::vector<Ring>& rings, const std::vector<PointBox>& boxes) const;
 
  private:
   struct Quad {
