@@ -29,6 +29,7 @@ add_library(tdoa
   search/clusters.cc
   search/search.cc
   search/search_report.cc
+  search/time_shift.cc
   search/best_fit.cc
   far_field/factorization.cc
   far_field/metric.cc

@@ -705,6 +705,36 @@ TEST(ReceiverSearch, CountsTheMostOpenCells) {
   EXPECT_LT(breadth_first.max_open, breadth_first.nodes);
 }
 
+// Absolute clock readings: each signal's times 1.7e9 s and more. The search works on times relative
+// to each signal's first arrival, so it needs no more nodes than on the same data near zero, finds
+// the same cluster, and reports emission times on the original clock that verify.
+TEST(ReceiverSearch, AbsoluteClockReadingsGiveTheSameCluster) {
+  const Simulation s = simulate({});
+  Instance clocked = s.instance;
+  Configuration truth = s.truth;
+  for (int j = 0; j < clocked.num_signals(); ++j) {
+    const double reading = 1.7e9 + 37.25 * j;
+    clocked.times.col(j).array() += reading;
+    truth.emission_times(j) += reading;
+  }
+  SearchOptions options;
+  options.eps = 1e-6;
+  options.width = 1e-3;
+  options.keep_boxes = true;
+  const SearchResult near_zero = search_receivers(s.instance, options);
+  const SearchResult result = search_receivers(clocked, options);
+  ASSERT_EQ(near_zero.status, SearchStatus::kUnique);
+  ASSERT_EQ(result.status, SearchStatus::kUnique);
+  EXPECT_LE(result.nodes, near_zero.nodes * 11 / 10);
+  EXPECT_TRUE(encloses(result.boxes, truth_coordinates(truth)));
+  EXPECT_LT((result.clusters[0].hull.lower - near_zero.clusters[0].hull.lower).cwiseAbs().maxCoeff(), 2e-3);
+  EXPECT_LT((result.clusters[0].hull.upper - near_zero.clusters[0].hull.upper).cwiseAbs().maxCoeff(), 2e-3);
+  const Solution& representative = result.clusters[0].representative;
+  EXPECT_TRUE(representative.verified) << representative.max_residual;
+  EXPECT_TRUE(verify_configuration(clocked, representative.configuration, 1e-6).pass);
+  EXPECT_GT(representative.configuration.emission_times.minCoeff(), 1.6e9);
+}
+
 TEST(ReceiverSearch, UnderDeterminedIsNeverUnique) {
   SimulationOptions options;
   options.signals = 4;

@@ -175,6 +175,29 @@ TEST(SenderSearch, TdoaThreeSignalsAlwaysEnclosesTheTruth) {
   }
 }
 
+// Absolute clock readings on the sender side, where the emission time of a signal the anchor
+// missed is a search variable (w1, range units): it is searched relative to the signal's first
+// arrival and its bounds are moved back, so the truth on the original clock stays enclosed.
+TEST(SenderSearch, AbsoluteClockReadingsMoveSearchedEmissionTimes) {
+  Simulation s = unit_disc(6, 4, 17, false);
+  for (int i = 0; i < 6; ++i) s.instance.times(i, i % 4) = std::nan("");  // each hears 3 of 4
+  for (int j = 0; j < 4; ++j) {
+    s.instance.times.col(j).array() += 1000.0 * (j + 1);
+    s.truth.emission_times(j) += 1000.0 * (j + 1);
+  }
+  SearchOptions options;
+  options.eps = 1e-9;
+  options.width = 0.05;
+  options.max_nodes = 20000;
+  options.keep_boxes = true;
+  const SearchResult result = search_senders(s.instance, options);
+  ASSERT_EQ(result.variables.size(), 8u);  // 2m - 3, the anchor, and w1 (the anchor missed signal 1)
+  ASSERT_EQ(result.variables.back(), "w1");
+  const Eigen::VectorXd truth = search_variables_of(s.instance, SearchSide::kSenders, s.truth);
+  EXPECT_GT(truth(7), 999.0);
+  EXPECT_TRUE(encloses(result, truth));
+}
+
 // n = 6, m = 3 is exactly determined (G2 = 0): finitely many solutions, at most 150. A coarse
 // search finishes; it encloses the truth, every cluster is listed, the status says AMBIGUOUS when
 // there are several, and distinct verified clusters (real solutions) never exceed the bound.

@@ -44,6 +44,20 @@ TEST(Verify, CoordinatesTooLargeToResolveEpsNeverPass) {
   EXPECT_TRUE(verify_configuration(s.instance, s.truth, 1e-13).pass);
 }
 
+// Absolute clock readings (about 1.7e9 s, resolved to 2.4e-7 s by a double): arrival minus
+// emission is exact there (the two are within a factor 2), so the rounding bound follows the
+// difference and a tolerance of 1e-6 s can be confirmed.
+TEST(Verify, AbsoluteClockReadingsPass) {
+  Simulation s = simulate({});
+  const double clock = 1.7e9;
+  s.instance.times.array() += clock;
+  s.truth.emission_times.array() += clock;
+  const VerifyReport report = verify_configuration(s.instance, s.truth, 1e-6);
+  EXPECT_TRUE(report.pass) << report.max_residual;
+  EXPECT_LT(report.max_residual, 6e-7);
+  EXPECT_GT(report.max_residual, 1e-9);  // the readings themselves are rounded
+}
+
 TEST(Verify, IgnoresEntriesNotHeard) {
   Simulation s = simulate({});
   s.instance.times(1, 3) = std::nan("");

@@ -59,7 +59,12 @@ VerifyReport verify_configuration(const Instance& instance, const Configuration&
   return check_entries(instance, eps, [&](int i, int j, double* magnitude) {
     const double emission = instance.mode == Mode::kToa ? 0.0 : configuration.emission_times(j);
     const double distance = (configuration.receivers.col(i) - configuration.sources.col(j)).norm();
-    *magnitude = std::abs(instance.times(i, j)) + std::abs(emission) +
+    // t - emission is computed exactly when the two are within a factor 2 of each other
+    // (Sterbenz), as for absolute clock readings: then only its result enters the rounding.
+    const double t = instance.times(i, j);
+    const bool exact_difference = emission == 0 || (emission > 0 && t >= 0.5 * emission && t <= 2 * emission) ||
+                                  (emission < 0 && t <= 0.5 * emission && t >= 2 * emission);
+    *magnitude = (exact_difference ? std::abs(t - emission) : std::abs(t) + std::abs(emission)) +
                  (configuration.receivers.col(i).norm() + configuration.sources.col(j).norm() + distance) / c;
     return entry_residual(instance, configuration, i, j);
   });

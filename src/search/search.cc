@@ -4,6 +4,7 @@
 #include "search/clusters.h"
 #include "search/engine.h"
 #include "search/search_side.h"
+#include "search/time_shift.h"
 
 #include <tdoa/refine.h>
 #include <tdoa/search.h>
@@ -205,11 +206,14 @@ Resolution resolve_unverified(const Instance& instance, const search::Side& side
   return done;
 }
 
-SearchResult run_search(const Instance& instance, const SearchOptions& options) {
-  if (const std::string error = options.validate(instance); !error.empty()) {
+SearchResult run_search(const Instance& original, const SearchOptions& options) {
+  if (const std::string error = options.validate(original); !error.empty()) {
     throw std::invalid_argument("search: " + error);
   }
   const Clock::time_point started = Clock::now();
+  // The search sees each signal's times relative to its first arrival (time_shift.h).
+  const search::TimeShift shift = search::shift_arrival_times(original);
+  const Instance& instance = shift.instance;
   SearchResult result;
   result.side = options.side;
   if (result.side == SearchSide::kAuto) {
@@ -280,6 +284,7 @@ SearchResult run_search(const Instance& instance, const SearchOptions& options) 
       result.message += ", " + std::to_string(resolution.stopped) + " left as they were (the re-search's node or time limit)";
     }
   }
+  search::unshift_result(original, shift, &result);
   int unverified = 0;
   for (const SearchCluster& cluster : result.clusters) unverified += cluster.representative.verified ? 0 : 1;
   if (unverified > 0) {

@@ -1,0 +1,78 @@
+#include "search/time_shift.h"
+
+#include <tdoa/verify.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace tdoa::search {
+namespace {
+
+// Moves [lo, hi] by `by`, widened by a few units in the last place so that it still encloses
+// what it did before the rounding of the sum and of `by` itself.
+void move_bounds(double by, double* lo, double* hi) {
+  const double scale = std::max({std::abs(*lo), std::abs(*hi), std::abs(by)});
+  const double slack = 4 * (std::nextafter(scale, std::numeric_limits<double>::infinity()) - scale);
+  *lo = *lo + by - slack;
+  *hi = *hi + by + slack;
+}
+
+void move_box(const std::vector<std::pair<int, double>>& moves, Box* box) {
+  for (const auto& [index, by] : moves) move_bounds(by, &box->lower(index), &box->upper(index));
+}
+
+}  // namespace
+
+TimeShift shift_arrival_times(const Instance& instance) {
+  TimeShift shift;
+  shift.instance = instance;
+  shift.offsets.assign(static_cast<std::size_t>(instance.num_signals()), 0.0);
+  if (instance.mode != Mode::kTdoa) return shift;
+  for (int j = 0; j < instance.num_signals(); ++j) {
+    double earliest = std::numeric_limits<double>::infinity(), latest = -earliest;
+    for (int i = 0; i < instance.num_receivers(); ++i) {
+      if (!instance.heard(i, j)) continue;
+      earliest = std::min(earliest, instance.times(i, j));
+      latest = std::max(latest, instance.times(i, j));
+    }
+    if (!(earliest > 0 && latest <= 2 * earliest)) continue;
+    for (int i = 0; i < instance.num_receivers(); ++i) {
+      if (instance.heard(i, j)) shift.instance.times(i, j) = instance.times(i, j) - earliest;  // exact
+    }
+    shift.offsets[static_cast<std::size_t>(j)] = earliest;
+    shift.any = true;
+  }
+  return shift;
+}
+
+void unshift_result(const Instance& original, const TimeShift& shift, SearchResult* result) {
+  if (!shift.any) return;
+  // Searched emission times among the box variables, in range units.
+  std::vector<std::pair<int, double>> moves;
+  const double c = original.speed_per_time_unit();
+  for (std::size_t k = 0; k < result->variables.size(); ++k) {
+    const std::string& name = result->variables[k];
+    if (name.size() < 2 || name[0] != 'w') continue;
+    const int j = std::stoi(name.substr(1)) - 1;
+    moves.emplace_back(static_cast<int>(k), c * shift.offsets[static_cast<std::size_t>(j)]);
+  }
+  for (Box& box : result->boxes) move_box(moves, &box);
+  for (Box& box : result->open) move_box(moves, &box);
+  for (SearchCluster& cluster : result->clusters) {
+    move_box(moves, &cluster.hull);
+    Solution& solution = cluster.representative;
+    if (solution.box) move_box(moves, &*solution.box);
+    for (Box& box : solution.boxes) move_box(moves, &box);
+    Configuration& configuration = solution.configuration;
+    for (Eigen::Index j = 0; j < configuration.emission_times.size(); ++j) {
+      configuration.emission_times(j) += shift.offsets[static_cast<std::size_t>(j)];
+    }
+    const VerifyReport report = verify_configuration(original, configuration, result->eps);
+    solution.max_residual = report.max_residual;
+    solution.verified = report.pass;
+  }
+}
+
+}  // namespace tdoa::search
