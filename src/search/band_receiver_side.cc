@@ -20,6 +20,12 @@ namespace {
 // are split (band_contractor.h); wider ones rarely gain from it, and their source regions are
 // costly to enclose (1/16 and 1/64 were slower on the paper's protocol at m = 20).
 constexpr double kNarrowBelow = 1.0 / 256;
+// ... and only while they are at least this many times the target width: closer to it, the few
+// bisections left cost less than enclosing the source regions (on the precision sweep of
+// docs/SEARCH.md, 8, 16 and 32 took 0.95, 0.89 and 0.92 s in all against 1.12 s without this
+// bound; at the protocol's width 1e-3 narrowing then no longer runs, and m = 20 takes 7 to 12 %
+// less time for the same nodes).
+constexpr double kNarrowAboveWidths = 16;
 constexpr int kMaxNarrowings = 8;         // rounds per cell while each shrinks it enough
 constexpr double kEnoughShrink = 0.75;    // another round only if the widths' sum fell below this share
 // A source region inherited from an ancestor at least this many times wider is enclosed afresh:
@@ -35,6 +41,7 @@ class BandCellTest : public CellTest {
   explicit BandCellTest(const BandReceiverSide& side);
   bool may_hold_solution(Cell& cell, std::int64_t* uncertified) override;
   int split_axis(const Cell& cell) override;
+  void set_target_width(double width) override { width_ = width; }
 
  private:
   const BandReceiverSide& side_;
@@ -42,6 +49,7 @@ class BandCellTest : public CellTest {
   bool narrow(Cell& cell);
 
   BandTester tester_;
+  double width_ = 0;
   std::vector<ReceiverBox> boxes_;
   std::vector<PlaneBox> regions_;
   std::vector<double> sources_;  // per signal, the source its test found in the last cell (NaN: none)
@@ -144,7 +152,9 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
     if (tester_.certify_last_empty(signals[j], boxes_)) return false;
     ++*uncertified;
   }
-  if (side_.narrows() && half_width(cell) <= cell.witness.back()) return narrow(cell);
+  if (side_.narrows() && half_width(cell) <= cell.witness.back() && half_width(cell) >= kNarrowAboveWidths * width_) {
+    return narrow(cell);
+  }
   return true;
 }
 

@@ -41,8 +41,9 @@ class Engine {
   Engine(const CellTestFactory& make_test, const SearchOptions& options, double width, Clock::time_point start,
          std::int64_t roots)
       : options_(options), width_(width), start_(start), open_now_(roots), max_open_(roots),
-        states_([&make_test] { ThreadState state;
+        states_([&make_test, width] { ThreadState state;
           state.test = make_test();
+          state.test->set_target_width(width);
           return state; }) {}
 
   // Whether a limit is reached with `total` nodes and `boxes` boxes held; sets stop_ if so.

@@ -37,6 +37,9 @@ class CellTest {
   // found there; -1: the widest. The engine takes it while that coordinate's radius is above
   // the target width, else it bisects the widest.
   virtual int split_axis(const Cell& /*cell*/) { return -1; }
+  // The radius at which cells become solution boxes in this exploration, told once before the
+  // first cell, so that a test can leave out work that only pays over many more levels.
+  virtual void set_target_width(double /*width*/) {}
 };
 
 struct Exploration {
