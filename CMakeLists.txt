@@ -30,8 +30,10 @@ include(TdoaWarnings)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(TBB 2021 REQUIRED)
-# CGAL is used header-only, for its interval arithmetic, in one file that sets -frounding-math
-# itself (src/search/band_certificate.cc); linking CGAL::CGAL would impose that flag on all.
+# CGAL is used header-only: its interval arithmetic in the certificates, which set
+# -frounding-math on their own files (src/CMakeLists.txt), and its exact number type with square
+# roots (CORE::Expr, on GMP and MPFR) for their fallback; linking CGAL::CGAL would impose the
+# flag on all.
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL 5.5 REQUIRED)
 

@@ -1,6 +1,6 @@
 // The certificate behind every pruned box: the emptiness proof of the fast test, re-checked in
-// interval arithmetic under protected rounding (CGAL::Interval_nt). This is the only translation
-// unit of the search that includes CGAL; it is compiled with -frounding-math.
+// interval arithmetic under protected rounding (CGAL::Interval_nt), and what the intervals cannot
+// decide in exact arithmetic (band_exact.h). Compiled with -frounding-math.
 #include "search/band_exact.h"
 #include "search/band_kernel.h"
 #include "search/band_linear.h"
