@@ -194,19 +194,28 @@ int run_band(int receivers, double radius, int repeats) {
     signals.push_back(signal);
   }
   BandTester tester(problem);
-  std::vector<double> witness(256, 0.5);
-  int feasible = 0;
-  auto start = std::chrono::steady_clock::now();
-  for (int r = 0; r < repeats; ++r) {
-    for (std::size_t k = 0; k < signals.size(); ++k) {
-      feasible += tester.test(signals[k], configurations[k], &witness[k]) == Verdict::kFeasible ? 1 : 0;
+  // With an inherited direction only, and with the source point found before as well (the search
+  // passes each cell's children the points of its signals; in one-thread runs of exact and
+  // jittered m = 20 instances that point still explained 70 to 80 % of the signal tests).
+  auto time_tests = [&](bool with_points, int* feasible) {
+    std::vector<double> witness(256, 0.5), points(2 * 256, std::nan(""));
+    *feasible = 0;
+    const auto start = std::chrono::steady_clock::now();
+    for (int r = 0; r < repeats; ++r) {
+      for (std::size_t k = 0; k < signals.size(); ++k) {
+        double* point = with_points ? &points[2 * k] : nullptr;
+        *feasible += tester.test(signals[k], configurations[k], &witness[k], point) == Verdict::kFeasible ? 1 : 0;
+      }
     }
-  }
-  const double test_ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count() /
-                         (static_cast<double>(repeats) * 256);
+    return std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count() /
+           (static_cast<double>(repeats) * 256);
+  };
+  int feasible = 0, feasible_points = 0;
+  const double test_ns = time_tests(false, &feasible);
+  const double point_ns = time_tests(true, &feasible_points);
   // The floor: evaluate the n-1 differences |M_k - S| - |M_1 - S| at one point.
   double sink = 0;
-  start = std::chrono::steady_clock::now();
+  auto start = std::chrono::steady_clock::now();
   for (int r = 0; r < repeats; ++r) {
     for (std::size_t k = 0; k < signals.size(); ++k) {
       const auto& boxes = configurations[k];
@@ -224,6 +233,9 @@ int run_band(int receivers, double radius, int repeats) {
               "(ratio %.1f) [%g]\n",
               receivers, radius, test_ns, static_cast<int>(100.0 * feasible / (repeats * 256.0)), floor_ns,
               test_ns / floor_ns, sink > 1e300 ? sink : 0.0);
+  std::printf("band test with the source point found before: %.1f ns per signal (%d%% feasible; ratio %.1f to the "
+              "floor)\n",
+              point_ns, static_cast<int>(100.0 * feasible_points / (repeats * 256.0)), point_ns / floor_ns);
   return 0;
 }
 

@@ -90,6 +90,8 @@ class BandReceiverSide : public Side {
     cell.witness.assign(signals_.size(), 0.5);
     // Last, the radius below which narrowing is tried next (it backs off where it gains nothing).
     cell.witness.resize((1 + kRegionSlots) * signals_.size(), std::nan(""));
+    // Then per signal the source its test found last (x, y; NaN: none).
+    cell.witness.resize((3 + kRegionSlots) * signals_.size(), std::nan(""));
     cell.witness.push_back(kNarrowBelow * problem_.extent);
     return cell;
   }
@@ -144,7 +146,8 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
   const bool smears = side_.smears();
   if (smears) sources_.assign(2 * signals.size(), std::nan(""));
   for (std::size_t j = 0; j < signals.size(); ++j) {
-    const Verdict verdict = tester_.test(signals[j], boxes_, &cell.witness[j]);
+    const Verdict verdict =
+        tester_.test(signals[j], boxes_, &cell.witness[j], &cell.witness[(1 + kRegionSlots) * signals.size() + 2 * j]);
     if (smears && verdict == Verdict::kFeasible) {
       sources_[2 * j] = tester_.last_source_x(), sources_[2 * j + 1] = tester_.last_source_y();
     }

@@ -61,6 +61,15 @@ double rho_max_of(const SignalData& signal, const std::vector<ReceiverBox>& boxe
   return extent + std::sqrt(focus.cx * focus.cx + focus.cy * focus.cy) + focus.radius;
 }
 
+// The least and greatest distance from (x, y) to the box [x_lo, x_hi] x [y_lo, y_hi].
+inline void box_reach(double x_lo, double x_hi, double y_lo, double y_hi, double x, double y, double* near,
+                      double* far) {
+  const double gx = std::max({x_lo - x, x - x_hi, 0.0}), gy = std::max({y_lo - y, y - y_hi, 0.0});
+  const double fx = std::max(x_hi - x, x - x_lo), fy = std::max(y_hi - y, y - y_lo);
+  *near = std::sqrt(gx * gx + gy * gy);
+  *far = std::sqrt(fx * fx + fy * fy);
+}
+
 // Whether an emission time fits every receiver for a source at (x, y). With `central`, distances
 // are taken to the boxes' centres give or take their radii: looser, so that the point found stays
 // central; it seeds representatives. Otherwise to the boxes themselves, the exact condition, which
@@ -75,13 +84,25 @@ bool point_explains(int count, const Member<double>* members, double x, double y
       near = std::sqrt(dx * dx + dy * dy) - r.radius;
       far = near + 2 * r.radius;
     } else {
-      const double gx = std::max({r.x_lo - x, x - r.x_hi, 0.0}), gy = std::max({r.y_lo - y, y - r.y_hi, 0.0});
-      const double fx = std::max(r.x_hi - x, x - r.x_lo), fy = std::max(r.y_hi - y, y - r.y_lo);
-      near = std::sqrt(gx * gx + gy * gy);
-      far = std::sqrt(fx * fx + fy * fy);
+      box_reach(r.x_lo, r.x_hi, r.y_lo, r.y_hi, x, y, &near, &far);
     }
     latest = std::max(latest, r.d - r.tau - far);
     earliest = std::min(earliest, r.d + r.tau - near);
+  }
+  return latest <= earliest;
+}
+
+// point_explains(..., central = false) straight from the boxes, without making members: the
+// exact condition at a source inherited from the parent cell, the test's most frequent question.
+bool boxes_explain(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len, double x,
+                   double y) {
+  double latest = -kernel::kInfinity, earliest = kernel::kInfinity;
+  for (std::size_t k = 0; k < signal.heard.size(); ++k) {
+    const ReceiverBox& r = boxes[static_cast<std::size_t>(signal.heard[k])];
+    double near, far;
+    box_reach(r.x_lo, r.x_hi, r.y_lo, r.y_hi, x, y, &near, &far);
+    latest = std::max(latest, signal.range[k] - eps_len - far);
+    earliest = std::min(earliest, signal.range[k] + eps_len - near);
   }
   return latest <= earliest;
 }
@@ -154,11 +175,30 @@ int BandTester::prepare(const SignalData& signal, const std::vector<ReceiverBox>
   return make_bands(signal, boxes, eps_len, bands_.data());
 }
 
-Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness) {
-  double rho_max;
-  const int count = prepare(signal, boxes, &rho_max);
-  Band<double>* b = bands_.data();
+Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness,
+                         double* point) {
+  const Verdict verdict = search(signal, boxes, witness, point);
+  if (point && verdict == Verdict::kFeasible) point[0] = last_x_, point[1] = last_y_;
+  return verdict;
+}
+
+Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness,
+                           const double* point) {
+  // The source that explained the signal in the parent cell often still does (sources lie within
+  // the extent of receiver 1, the origin); that needs the members only, not the bands.
+  const double eps_len = problem_.speed_per_unit * problem_.eps;
+  if (point && point[0] * point[0] + point[1] * point[1] <= problem_.extent * problem_.extent &&
+      boxes_explain(signal, boxes, eps_len, point[0], point[1])) {
+    last_x_ = point[0], last_y_ = point[1];
+    return Verdict::kFeasible;
+  }
+  const int count = static_cast<int>(signal.heard.size()) - 1;
+  if (members_.size() < signal.heard.size()) bands_.resize(signal.heard.size()), members_.resize(signal.heard.size());
   Member<double>* m = members_.data();
+  make_members(signal, boxes, eps_len, m);
+  const double rho_max = rho_max_of(signal, boxes, problem_.extent);
+  make_bands(signal, boxes, eps_len, bands_.data());
+  Band<double>* b = bands_.data();
 
   double x, y;
   if (feasible_point(b, count, m, *witness, rho_max, &x, &y)) {

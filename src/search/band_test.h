@@ -61,7 +61,10 @@ class BandTester {
 
   // Tests signal `signal` against the receiver boxes. `witness` is a direction parameter in
   // [0, 8) (see band_kernel.h): tried first, and updated when a feasible direction is found.
-  Verdict test(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness);
+  // `point`, if given, is a source position (x, y; NaN: none) tried before that, and set to the
+  // source found whenever the verdict is kFeasible.
+  Verdict test(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness,
+               double* point = nullptr);
 
   // After test() returned kEmpty: re-checks every cone of that proof in interval arithmetic
   // under protected rounding, with data, tolerance and radii enclosed rigorously, and what the
@@ -96,6 +99,8 @@ class BandTester {
     int depth;
     double rho0 = 0, rho1 = kernel::kInfinity;
   };
+  // test() without updating `point`.
+  Verdict search(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness, const double* point);
   // Fills bands_ and members_ for the signal in double precision; returns the number of bands.
   int prepare(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* rho_max);
 
