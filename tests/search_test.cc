@@ -101,21 +101,35 @@ bool brute_force_feasible_in_boxes(const std::vector<ReceiverBox>& boxes, const 
   });
 }
 
+// Receiver 1 at the origin and three small boxes at random, with the times of a random source
+// (from the boxes' centres), each moved by up to `perturbation`.
+struct RandomSignal {
+  std::vector<ReceiverBox> boxes;
+  std::vector<double> times;
+};
+
+RandomSignal random_signal(std::mt19937& engine, double perturbation) {
+  std::uniform_real_distribution<double> unit(-1, 1);
+  RandomSignal random;
+  random.boxes = {point_box(0, 0)};
+  for (int i = 1; i < 4; ++i) random.boxes.push_back(point_box(unit(engine), unit(engine), 0.02 * std::abs(unit(engine))));
+  const double sx = unit(engine), sy = unit(engine);
+  for (const ReceiverBox& b : random.boxes) random.times.push_back(std::hypot(b.cx - sx, b.cy - sy) + perturbation * unit(engine));
+  return random;
+}
+
 TEST(BandTest, NeverPrunesWhatBruteForceExplains) {
   std::mt19937 engine(7);
-  std::uniform_real_distribution<double> unit(-1, 1);
   BandProblem problem;
   problem.eps = 1e-3;
   problem.extent = 3;
   BandTester tester(problem);
   int empty = 0, feasible = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    std::vector<ReceiverBox> boxes = {point_box(0, 0)};
-    for (int i = 1; i < 4; ++i) boxes.push_back(point_box(unit(engine), unit(engine), 0.02 * std::abs(unit(engine))));
-    // Times from a source somewhere, then perturbed: some signals stay explainable, some not.
-    const double sx = unit(engine), sy = unit(engine);
-    std::vector<double> times;
-    for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy) + 0.05 * unit(engine) * (trial % 2));
+    // Every other signal perturbed: some stay explainable, some not.
+    const RandomSignal random = random_signal(engine, 0.05 * (trial % 2));
+    const std::vector<ReceiverBox>& boxes = random.boxes;
+    const std::vector<double>& times = random.times;
     const SignalData signal = signal_of(times);
     double witness = 0.5;
     const Verdict verdict = tester.test(signal, boxes, &witness);
@@ -143,7 +157,6 @@ TEST(BandTest, NeverPrunesWhatBruteForceExplains) {
 // explained by a brute-force source.
 TEST(BandTest, ExactArithmeticConfirmsEveryIntervalCertificate) {
   std::mt19937 engine(13);
-  std::uniform_real_distribution<double> unit(-1, 1);
   BandProblem problem;
   problem.eps = 1e-3;
   problem.extent = 3;
@@ -151,12 +164,9 @@ TEST(BandTest, ExactArithmeticConfirmsEveryIntervalCertificate) {
   BandTester tester(problem);
   int confirmed = 0;
   for (int trial = 0; trial < 120; ++trial) {
-    std::vector<ReceiverBox> boxes = {point_box(0, 0)};
-    for (int i = 1; i < 4; ++i) boxes.push_back(point_box(unit(engine), unit(engine), 0.02 * std::abs(unit(engine))));
-    const double sx = unit(engine), sy = unit(engine);
-    std::vector<double> times;
-    for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy) + 0.05 * unit(engine));
-    const SignalData signal = signal_of(times);
+    const RandomSignal random = random_signal(engine, 0.05);
+    const std::vector<ReceiverBox>& boxes = random.boxes;
+    const SignalData signal = signal_of(random.times);
     double witness = 0.5;
     if (tester.test(signal, boxes, &witness) != Verdict::kEmpty) continue;
     const bool by_intervals = tester.certify_last_empty(signal, boxes);

@@ -88,10 +88,10 @@ class BandReceiverSide : public Side {
     // Per signal: the direction last found feasible; then its source region (x_lo NaN: none yet)
     // and the cell radius at which the cones enclosed it.
     cell.witness.assign(signals_.size(), 0.5);
-    // Last, the radius below which narrowing is tried next (it backs off where it gains nothing).
     cell.witness.resize((1 + kRegionSlots) * signals_.size(), std::nan(""));
     // Then per signal the source its test found last (x, y; NaN: none).
     cell.witness.resize((3 + kRegionSlots) * signals_.size(), std::nan(""));
+    // Last, the radius below which narrowing is tried next (it backs off where it gains nothing).
     cell.witness.push_back(kNarrowBelow * problem_.extent);
     return cell;
   }

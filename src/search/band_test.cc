@@ -185,7 +185,7 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
 Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness,
                            const double* point) {
   // The source that explained the signal in the parent cell often still does (sources lie within
-  // the extent of receiver 1, the origin); that needs the members only, not the bands.
+  // the extent of receiver 1, the origin); checking it needs neither members nor bands.
   const double eps_len = problem_.speed_per_unit * problem_.eps;
   if (point && point[0] * point[0] + point[1] * point[1] <= problem_.extent * problem_.extent &&
       boxes_explain(signal, boxes, eps_len, point[0], point[1])) {
