@@ -189,6 +189,14 @@ class RingSide : public Side {
     return names;
   }
 
+  std::vector<std::pair<int, int>> emission_coordinates() const override {
+    std::vector<std::pair<int, int>> pairs;
+    for (std::size_t k = 0; k < searched_offsets_.size(); ++k) {
+      pairs.emplace_back(gauge_dims() + 2 + static_cast<int>(k), searched_offsets_[k]);
+    }
+    return pairs;
+  }
+
   const RingProblem& problem() const { return problem_; }
   const std::vector<std::vector<Ring>>& rings() const { return rings_; }
 

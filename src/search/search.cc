@@ -284,7 +284,7 @@ SearchResult run_search(const Instance& original, const SearchOptions& options) 
       result.message += ", " + std::to_string(resolution.stopped) + " left as they were (the re-search's node or time limit)";
     }
   }
-  search::unshift_result(original, shift, &result);
+  search::unshift_result(original, shift, side->emission_coordinates(), &result);
   int unverified = 0;
   for (const SearchCluster& cluster : result.clusters) unverified += cluster.representative.verified ? 0 : 1;
   if (unverified > 0) {

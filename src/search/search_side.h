@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tdoa::search {
@@ -25,6 +26,9 @@ class Side {
   virtual Eigen::VectorXd coordinates(const Configuration& configuration) const = 0;
   // Names of the search coordinates, in order ("x2", "x3", "y3", ... or "sx2", ..., "w1", ...).
   virtual std::vector<std::string> variables() const = 0;
+  // Which search coordinates are emission times (in range units, c u_j), as (coordinate, signal)
+  // pairs: they move when a signal's times are shifted (time_shift.h).
+  virtual std::vector<std::pair<int, int>> emission_coordinates() const { return {}; }
 };
 
 // How the default strategy treats a cell of the band side: `narrow`: narrow it by interval Newton

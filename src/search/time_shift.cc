@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <string>
 
 namespace tdoa::search {
 namespace {
@@ -47,21 +46,14 @@ TimeShift shift_arrival_times(const Instance& instance) {
   return shift;
 }
 
-void unshift_result(const Instance& original, const TimeShift& shift, SearchResult* result) {
+void unshift_result(const Instance& original, const TimeShift& shift,
+                    const std::vector<std::pair<int, int>>& emission, SearchResult* result) {
   if (!shift.any) return;
-  // Searched emission times among the box variables, in range units.
+  // Searched emission times, in range units: coordinate, and how far it moves.
   std::vector<std::pair<int, double>> moves;
   const double c = original.speed_per_time_unit();
-  for (std::size_t k = 0; k < result->variables.size(); ++k) {
-    // Named "w" and the signal's number (ring_side.cc); nothing else starts with "w".
-    const std::string& name = result->variables[k];
-    if (name.size() < 2 || name[0] != 'w' ||
-        !std::all_of(name.begin() + 1, name.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) {
-      continue;
-    }
-    const int j = std::stoi(name.substr(1)) - 1;
-    if (j < 0 || j >= original.num_signals()) continue;
-    moves.emplace_back(static_cast<int>(k), c * shift.offsets[static_cast<std::size_t>(j)]);
+  for (const auto& [coordinate, signal] : emission) {
+    moves.emplace_back(coordinate, c * shift.offsets[static_cast<std::size_t>(signal)]);
   }
   for (Box& box : result->boxes) move_box(moves, &box);
   for (Box& box : result->open) move_box(moves, &box);

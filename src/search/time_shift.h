@@ -8,6 +8,7 @@
 #include <tdoa/instance.h>
 #include <tdoa/search.h>
 
+#include <utility>
 #include <vector>
 
 namespace tdoa::search {
@@ -25,8 +26,10 @@ TimeShift shift_arrival_times(const Instance& instance);
 
 // Moves a result of the shifted instance back to the original one: emission times get their
 // offsets back and each representative is verified again against the original times (the
-// addition rounds); searched emission times among the box variables ("w<j>", range units) are
-// moved with their bounds widened outwards.
-void unshift_result(const Instance& original, const TimeShift& shift, SearchResult* result);
+// addition rounds); the search coordinates that are emission times (`emission`, as
+// Side::emission_coordinates gives them: coordinate, signal) are moved with their bounds widened
+// outwards.
+void unshift_result(const Instance& original, const TimeShift& shift,
+                    const std::vector<std::pair<int, int>>& emission, SearchResult* result);
 
 }  // namespace tdoa::search
