@@ -306,17 +306,25 @@ Configuration BandReceiverSide::start(const Box& box) const {
     double witness = 0.5, x = 0, y = 0;
     const bool found = tester.test(signal, boxes, &witness) == Verdict::kFeasible &&
                        tester.source_along(signal, boxes, witness, &x, &y);
-    // Several starts (the band test's point, and the best grid point in each of 8 sectors
-    // around receiver 1), each fitted with the receivers fixed; the best fit seeds the source.
-    std::vector<Eigen::Vector2d> starts = sector_starts(signal, start.receivers, problem_.extent);
-    if (found) starts.emplace_back(x, y);
+    // The band test's point, fitted with the receivers fixed, seeds the source if its fit is as
+    // good as the true source's can be: with the receivers at their boxes' centres, each residual
+    // of the true source is within the box radii and c eps. Otherwise several starts (that point,
+    // and the best grid point in each of 8 sectors around receiver 1) are fitted and the best fit
+    // seeds it.
     double best_cost = std::numeric_limits<double>::infinity();
-    for (Eigen::Vector2d s : starts) {
+    // A fit that leaves the extent (towards a far-field fit, say) is not a source the search allows.
+    auto try_start = [&](Eigen::Vector2d s) {
       const double cost = fit_source(signal, start.receivers, &s);
-      // A fit that leaves the extent (towards a far-field fit, say) is not a source the search
-      // allows.
-      if (s.norm() > problem_.extent) continue;
-      if (cost < best_cost) best_cost = cost, x = s.x(), y = s.y();
+      if (s.norm() <= problem_.extent && cost < best_cost) best_cost = cost, x = s.x(), y = s.y();
+    };
+    if (found) try_start({x, y});
+    double good = 0;
+    for (const int i : signal.heard) {
+      const double r = boxes[static_cast<std::size_t>(i)].radius + c * problem_.eps;
+      good += 4 * r * r;  // residuals within twice the true source's bound
+    }
+    if (!(best_cost <= good)) {
+      for (const Eigen::Vector2d& s : sector_starts(signal, start.receivers, problem_.extent)) try_start(s);
     }
     start.sources(0, j) = x;
     start.sources(1, j) = y;
