@@ -261,6 +261,24 @@ TEST(BandTest, NeverPrunesWhatBruteForceExplainsOnWideBoxes) {
   EXPECT_GT(feasible, 20);
 }
 
+// A receiver box is pruned for lying beyond the extent only when certainly beyond: a box whose
+// nearest point is exactly at the extent, or closer by less than the rounding, is kept.
+TEST(BandTest, OutsideTheExtentOnlyWhenCertain) {
+  auto box = [](double x_lo, double x_hi, double y_lo, double y_hi) {
+    ReceiverBox b;
+    b.x_lo = x_lo, b.x_hi = x_hi, b.y_lo = y_lo, b.y_hi = y_hi;
+    return b;
+  };
+  EXPECT_FALSE(certainly_outside_extent(box(-0.5, 0.5, -0.5, 0.5), 1));    // holds the origin
+  EXPECT_FALSE(certainly_outside_extent(box(1.0, 2.0, -0.5, 0.5), 1));     // touches at (1, 0)
+  EXPECT_FALSE(certainly_outside_extent(box(-2.0, -1.0, 0.0, 0.5), 1));    // touches at (-1, 0)
+  EXPECT_FALSE(certainly_outside_extent(box(0.6, 1.0, 0.8, 1.0), 1));      // corner at distance 1 up to rounding: kept
+  EXPECT_FALSE(certainly_outside_extent(box(std::nextafter(1.0, 2.0), 2.0, 0.0, 0.0), 1 + 1e-15));
+  EXPECT_TRUE(certainly_outside_extent(box(1.0 + 1e-12, 2.0, 0.0, 0.0), 1));
+  EXPECT_TRUE(certainly_outside_extent(box(0.8, 1.0, -1.0, -0.7), 1));     // 0.64 + 0.49 > 1
+  EXPECT_TRUE(certainly_outside_extent(box(-3.0, -2.0, 2.0, 3.0), 2));
+}
+
 TEST(BandTest, DegenerateCases) {
   BandProblem problem;
   problem.eps = 1e-3;

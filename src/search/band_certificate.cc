@@ -31,6 +31,11 @@ double certified_radius(double x_lo, double x_hi, double y_lo, double y_hi, doub
 }
 
 bool certainly_outside_extent(const ReceiverBox& box, double extent) {
+  // Most boxes are clearly inside: decided in double without switching the rounding mode (the
+  // margin far exceeds the few ulps by which the rounded squares can differ from the intervals').
+  const double dx = box.x_lo > 0 ? box.x_lo : (box.x_hi < 0 ? -box.x_hi : 0.0);
+  const double dy = box.y_lo > 0 ? box.y_lo : (box.y_hi < 0 ? -box.y_hi : 0.0);
+  if (dx * dx + dy * dy < extent * extent * (1 - 1e-12)) return false;
   CGAL::Protect_FPU_rounding<true> protect;
   auto gap = [](double lo, double hi) { return lo > 0 ? Interval(lo) : (hi < 0 ? -Interval(hi) : Interval(0)); };
   const Interval gx = gap(box.x_lo, box.x_hi), gy = gap(box.y_lo, box.y_hi);
