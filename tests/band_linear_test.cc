@@ -43,7 +43,12 @@ bool certified_empty(const std::vector<Member<double>>& members, const SourceBox
   }
   kernel::LinearPiece<IntervalOps, Interval> piece;
   kernel::linear_relaxation<IntervalOps, Interval>(enclosed.data(), k, b.x_lo, b.x_hi, b.y_lo, b.y_hi, &piece);
-  return kernel::farkas_excludes(piece, farkas);
+  const bool excluded = kernel::farkas_excludes(piece, farkas);
+  // The certificate's shortcut, which builds only the three half-planes named, decides alike.
+  const bool shortcut =
+      kernel::linear_excludes<IntervalOps, Interval>(enclosed, k, b.x_lo, b.x_hi, b.y_lo, b.y_hi, farkas);
+  EXPECT_EQ(shortcut, excluded);
+  return excluded;
 }
 
 // The exact condition at one source: some emission fits every receiver somewhere in its box.
@@ -118,6 +123,34 @@ TEST(LinearRelaxation, NeverCertifiesAnExplainableBoxEmptyAndSeesThinGaps) {
   EXPECT_GT(explainable, 300);
   EXPECT_GT(certified, 40);
   EXPECT_GT(thin_gaps, 20);  // decided only by the relaxation
+}
+
+// plane_pair inverts the order in which linear_relaxation lays out the pairs' half-planes.
+TEST(LinearRelaxation, PlanePairNamesTheReceiversOfEachHalfPlane) {
+  for (int k = 2; k <= kernel::kMaxLinearMembers; ++k) {
+    int plane = 4;
+    for (int i = 0; i < k; ++i) {
+      for (int l = 0; l < k; ++l) {
+        if (i == l) continue;
+        int pi = -1, pl = -1;
+        kernel::plane_pair(plane++, k, &pi, &pl);
+        EXPECT_EQ(pi, i) << "k " << k;
+        EXPECT_EQ(pl, l) << "k " << k;
+      }
+    }
+  }
+}
+
+// A combination naming half-planes that do not exist certifies nothing.
+TEST(LinearRelaxation, ExcludesNothingWithHalfPlanesOutOfRange) {
+  CGAL::Protect_FPU_rounding<true> protect;
+  const std::vector<Member<Interval>> members(3, {Interval(0), Interval(0), Interval(0), Interval(0), Interval(0),
+                                                  Interval(0), Interval(0), Interval(0), Interval(0)});
+  for (const kernel::Farkas& f : {kernel::Farkas{3, 0, 1, 1, 1}, kernel::Farkas{10, 0, 1, 1, 1},
+                                  kernel::Farkas{4, -1, 1, 1, 1}, kernel::Farkas{4, 0, 10, 1, 1}}) {
+    const bool excluded = kernel::linear_excludes<IntervalOps, Interval>(members, 3, 1, 2, 1, 2, f);
+    EXPECT_FALSE(excluded);
+  }
 }
 
 }  // namespace

@@ -65,15 +65,17 @@ void recheck_empty(const IntervalSignal& s, const kernel::Member<double>* guide,
   struct Piece {
     double t0, t1, rho0, rho1;
     int extra;
+    const kernel::EmptyReason* reason;  // of the double pass; none for the pieces split here
   };
   std::vector<Piece> pieces;
-  for (const auto& cone : cones) pieces.push_back({cone.t0, cone.t1, cone.rho0, cone.rho1, 0});
+  for (const auto& cone : cones) pieces.push_back({cone.t0, cone.t1, cone.rho0, cone.rho1, 0, &cone.reason});
   while (!pieces.empty()) {
     const Piece piece = pieces.back();
     pieces.pop_back();
     // The window's ends are exact doubles; the rigorous rho_max still bounds it from above.
     if (kernel::cone_is_empty_linear<IntervalOps, Interval>(s.bands, s.count, s.members, guide, piece.t0, piece.t1,
-                                                            piece.rho0, std::min(piece.rho1, s.rho_max))) {
+                                                            piece.rho0, std::min(piece.rho1, s.rho_max),
+                                                            piece.reason)) {
       continue;
     }
     if (piece.extra >= kExtraDepth) {
@@ -81,8 +83,8 @@ void recheck_empty(const IntervalSignal& s, const kernel::Member<double>* guide,
       continue;
     }
     const double middle = 0.5 * (piece.t0 + piece.t1);
-    pieces.push_back({piece.t0, middle, piece.rho0, piece.rho1, piece.extra + 1});
-    pieces.push_back({middle, piece.t1, piece.rho0, piece.rho1, piece.extra + 1});
+    pieces.push_back({piece.t0, middle, piece.rho0, piece.rho1, piece.extra + 1, nullptr});
+    pieces.push_back({middle, piece.t1, piece.rho0, piece.rho1, piece.extra + 1, nullptr});
   }
 }
 
@@ -105,7 +107,7 @@ bool BandTester::certify_last_empty(const SignalData& signal, const std::vector<
 
 bool BandTester::certify_last_empty_exactly(const SignalData& signal, const std::vector<ReceiverBox>& boxes) const {
   std::vector<ConePiece> pieces;
-  for (const Cone& leaf : empty_leaves_) pieces.push_back({leaf.t0, leaf.t1, leaf.rho0, leaf.rho1});
+  for (const EmptyCone& leaf : empty_leaves_) pieces.push_back({leaf.t0, leaf.t1, leaf.rho0, leaf.rho1});
   return exactly_empty(problem_, signal, boxes, members_.data(), pieces);
 }
 

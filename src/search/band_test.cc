@@ -146,20 +146,23 @@ double square_parameter(double dx, double dy) {
 // precision: the bands and the box test (band_kernel.h), and from kLinearFromDepth on the linear
 // relaxation too, which otherwise may leave in *candidate a source that satisfies it (NaN if
 // none). Writes the sector's bounding box to `box` and its distances to `rho_range` when the
-// bands leave one.
+// bands leave one, and when the cone is empty, which step showed it to `reason`.
 bool cone_is_empty(const Band<double>* bands, int count, const Member<double>* members, double t0, double t1,
-                   int depth, double rho_min, double rho_max, double* box, double* rho_range, double* candidate) {
+                   int depth, double rho_min, double rho_max, double* box, double* rho_range, double* candidate,
+                   kernel::EmptyReason* reason) {
   candidate[0] = candidate[1] = std::nan("");
+  reason->step = kernel::EmptyStep::kBands;
   if (!kernel::cone_sector<DoubleOps, double>(bands, count, members, t0, t1, rho_min, rho_max, box, rho_range)) {
     return true;
   }
+  reason->step = kernel::EmptyStep::kSpread;
   if (kernel::spread_is_empty<DoubleOps, double>(members, count + 1, box[0], box[1], box[2], box[3])) return true;
   if (depth < kLinearFromDepth) return false;
   kernel::LinearPiece<DoubleOps, double> piece;
   kernel::linear_relaxation<DoubleOps, double>(members, count + 1, box[0], box[1], box[2], box[3], &piece);
-  kernel::Farkas farkas;
   double offset[2];
-  if (kernel::clip_is_empty(piece, &farkas, offset)) return true;
+  reason->step = kernel::EmptyStep::kLinear;
+  if (kernel::clip_is_empty(piece, &reason->farkas, offset)) return true;
   candidate[0] = piece.s0x + offset[0], candidate[1] = piece.s0y + offset[1];
   return false;
 }
@@ -223,9 +226,10 @@ Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverB
     stack_.pop_back();
     double candidate[2];
     double box[4], rho[2];
+    kernel::EmptyReason reason;
     if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, cone.rho0, std::min(cone.rho1, rho_max), box, rho,
-                      candidate)) {
-      empty_leaves_.push_back(cone);
+                      candidate, &reason)) {
+      empty_leaves_.push_back({cone.t0, cone.t1, cone.rho0, cone.rho1, reason});
       continue;
     }
     // The relaxation's own solution first (within the extent, like every source): it often
@@ -282,8 +286,9 @@ RegionVerdict BandTester::source_region(const SignalData& signal, const std::vec
     stack_.pop_back();
     double box[4];
     double candidate[2];
-    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, 0, rho_max, box, nullptr, candidate)) {
-      empty_leaves_.push_back(cone);
+    kernel::EmptyReason reason;
+    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, 0, rho_max, box, nullptr, candidate, &reason)) {
+      empty_leaves_.push_back({cone.t0, cone.t1, cone.rho0, cone.rho1, reason});
       continue;
     }
     const double reach = std::max({std::abs(box[0] - m[0].cx), std::abs(box[1] - m[0].cx),

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "search/band_kernel.h"
+#include "search/band_linear.h"
 
 #include <tdoa/instance.h>
 
@@ -99,6 +100,12 @@ class BandTester {
     int depth;
     double rho0 = 0, rho1 = kernel::kInfinity;
   };
+  // A cone of a proof of emptiness, and the step that emptied it, which its certificate re-checks
+  // first.
+  struct EmptyCone {
+    double t0, t1, rho0, rho1;
+    kernel::EmptyReason reason;
+  };
   // test() without updating `point`.
   Verdict search(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness, const double* point);
   // Fills bands_ and members_ for the signal in double precision; returns the number of bands.
@@ -109,7 +116,7 @@ class BandTester {
   std::vector<Cone> stack_;
   std::vector<kernel::Band<double>> bands_;
   std::vector<kernel::Member<double>> members_;
-  std::vector<Cone> empty_leaves_;
+  std::vector<EmptyCone> empty_leaves_;
   std::vector<Cone> open_leaves_;  // source_region: cones that may hold sources
 
   // The interval half of source_region: hulls open_leaves_ and re-certifies empty_leaves_.
