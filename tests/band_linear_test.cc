@@ -141,6 +141,36 @@ TEST(LinearRelaxation, PlanePairNamesTheReceiversOfEachHalfPlane) {
   }
 }
 
+// A half-plane that alone leaves nothing of the box is combined with the two sides facing it,
+// whatever its orientation, and that combination excludes the box in intervals too.
+TEST(LinearRelaxation, OneHalfPlaneAloneExcludesTheBox) {
+  CGAL::Protect_FPU_rounding<true> protect;
+  for (const double ax : {-0.6, 0.0, 0.8}) {
+    for (const double ay : {-0.7, 0.0, 0.5}) {
+      if (ax == 0 && ay == 0) continue;
+      for (const double gap : {1e-9, 0.3}) {
+        kernel::LinearPiece<DoubleOps, double> piece;
+        piece.s0x = 1, piece.s0y = 2, piece.hx = 0.5, piece.hy = 0.25;
+        piece.planes[0] = {0, -1, 0.25}, piece.planes[1] = {1, 0, 0.5};
+        piece.planes[2] = {0, 1, 0.25}, piece.planes[3] = {-1, 0, 0.5};
+        piece.planes[4] = {1, 1, 10};  // leaves the whole box
+        // a . delta <= b with b below the least value of a . delta over the box by `gap`.
+        piece.planes[5] = {ax, ay, -(std::abs(ax) * 0.5 + std::abs(ay) * 0.25) - gap};
+        piece.count = 6;
+        kernel::Farkas farkas;
+        ASSERT_TRUE(kernel::clip_is_empty(piece, &farkas)) << ax << " " << ay << " " << gap;
+        EXPECT_EQ(farkas.c, 5);
+        kernel::LinearPiece<IntervalOps, Interval> enclosed;
+        enclosed.hx = Interval(piece.hx), enclosed.hy = Interval(piece.hy);
+        for (int c = 0; c < piece.count; ++c) {
+          enclosed.planes[c] = {Interval(piece.planes[c].ax), Interval(piece.planes[c].ay), Interval(piece.planes[c].b)};
+        }
+        EXPECT_TRUE(kernel::farkas_excludes(enclosed, farkas)) << ax << " " << ay << " " << gap;
+      }
+    }
+  }
+}
+
 // A combination naming half-planes that do not exist certifies nothing.
 TEST(LinearRelaxation, ExcludesNothingWithHalfPlanesOutOfRange) {
   CGAL::Protect_FPU_rounding<true> protect;

@@ -184,6 +184,24 @@ bool clip_is_empty(const LinearPiece<Ops, double>& piece, Farkas* farkas, double
   int cur = 0, n = 4;
   const double corner_x[4] = {-hx, hx, hx, -hx}, corner_y[4] = {-hy, -hy, hy, hy};
   for (int v = 0; v < 4; ++v) vx[0][v] = corner_x[v], vy[0][v] = corner_y[v], label[0][v] = v;
+  // Most empty pieces are excluded by one half-plane alone (its least value over the box exceeds
+  // its bound; about 70 % on exact m = 20 instances): then the box's sides facing it complete
+  // the Farkas combination, and no polygon need be clipped. The most violated one is taken.
+  double best_margin = 0;
+  int best = -1;
+  for (int c = 4; c < piece.count; ++c) {
+    const HalfPlane<double>& h = piece.planes[c];
+    const double margin = -(std::abs(h.ax) * hx + std::abs(h.ay) * hy) - h.b;
+    if (margin > best_margin) best_margin = margin, best = c;
+  }
+  if (best >= 0) {
+    // -a = |a_x| (-sign a_x, 0) + |a_y| (0, -sign a_y): sides 3 or 1 and 0 or 2.
+    const HalfPlane<double>& h = piece.planes[best];
+    farkas->c = best;
+    farkas->p = h.ax > 0 ? 3 : 1, farkas->mu_p = std::abs(h.ax);
+    farkas->q = h.ay > 0 ? 0 : 2, farkas->mu_q = std::abs(h.ay);
+    return true;
+  }
   double excess[kMaxVertices];
   for (int c = 4; c < piece.count; ++c) {
     const HalfPlane<double>& h = piece.planes[c];
