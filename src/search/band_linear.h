@@ -205,15 +205,18 @@ bool clip_is_empty(const LinearPiece<Ops, double>& piece, Farkas* farkas, double
   double excess[kMaxVertices];
   for (int c = 4; c < piece.count; ++c) {
     const HalfPlane<double>& h = piece.planes[c];
-    bool any_inside = false, any_outside = false;
-    int lowest = 0;
+    // Only the extremes in the loop (no branch, no dependence through memory); the lowest vertex
+    // is looked up only when the polygon is gone.
+    double low = kInfinity, high = -kInfinity;
     for (int v = 0; v < n; ++v) {
-      excess[v] = h.ax * vx[cur][v] + h.ay * vy[cur][v] - h.b;
-      (excess[v] <= 0 ? any_inside : any_outside) = true;
-      if (excess[v] < excess[lowest]) lowest = v;
+      const double e = h.ax * vx[cur][v] + h.ay * vy[cur][v] - h.b;
+      excess[v] = e;
+      low = std::min(low, e), high = std::max(high, e);
     }
-    if (!any_outside) continue;
-    if (!any_inside) {
+    if (high <= 0) continue;  // no vertex outside
+    if (low > 0) {            // no vertex inside
+      int lowest = 0;
+      while (excess[lowest] != low) ++lowest;
       // The vertex lowest in a's direction is the minimum of a . delta over the polygon, so -a
       // lies in the cone of the outward normals of its two edges: -a = mu_p a_p + mu_q a_q.
       const int p = label[cur][(lowest + n - 1) % n], q = label[cur][lowest];
