@@ -88,8 +88,9 @@ bool point_explains(int count, const Member<double>* members, double x, double y
     }
     latest = std::max(latest, r.d - r.tau - far);
     earliest = std::min(earliest, r.d + r.tau - near);
+    if (latest > earliest) return false;
   }
-  return latest <= earliest;
+  return latest <= earliest;  // false for NaN
 }
 
 // point_explains(..., central = false) straight from the boxes, without making members: the
@@ -103,8 +104,9 @@ bool boxes_explain(const SignalData& signal, const std::vector<ReceiverBox>& box
     box_reach(r.x_lo, r.x_hi, r.y_lo, r.y_hi, x, y, &near, &far);
     latest = std::max(latest, signal.range[k] - eps_len - far);
     earliest = std::min(earliest, signal.range[k] + eps_len - near);
+    if (latest > earliest) return false;
   }
-  return latest <= earliest;
+  return latest <= earliest;  // false for NaN
 }
 
 // A source along direction t that satisfies the exact condition for every receiver: among a few
