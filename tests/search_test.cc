@@ -263,6 +263,51 @@ TEST(BandTest, NeverPrunesWhatBruteForceExplainsOnWideBoxes) {
 
 // A receiver box is pruned for lying beyond the extent only when certainly beyond: a box whose
 // nearest point is exactly at the extent, or closer by less than the rounding, is kept.
+// A source inherited from the parent cell that misses the child's tolerance is mended by a few
+// Newton steps: the test returns a source near it that explains the signal (checked here
+// independently) without searching directions, so the inherited direction stays as it was.
+TEST(BandTest, MendsAnInheritedSourceThatMissesNarrowly) {
+  std::mt19937 engine(5);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  BandProblem problem;
+  problem.eps = 1e-9;
+  problem.extent = 3;
+  BandTester tester(problem);
+  int missed = 0, mended = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<ReceiverBox> boxes = {point_box(0, 0, 0.004)};
+    for (int i = 1; i < 4; ++i) boxes.push_back(point_box(unit(engine), unit(engine), 0.004));
+    const double sx = unit(engine), sy = unit(engine);
+    std::vector<double> times;
+    for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy));
+    const SignalData signal = signal_of(times);
+    auto explains = [&](double x, double y) {
+      double latest = -1e300, earliest = 1e300;
+      for (std::size_t k = 0; k < boxes.size(); ++k) {
+        const ReceiverBox& b = boxes[k];
+        const double gx = std::max({b.x_lo - x, x - b.x_hi, 0.0}), gy = std::max({b.y_lo - y, y - b.y_hi, 0.0});
+        const double fx = std::max(b.x_hi - x, x - b.x_lo), fy = std::max(b.y_hi - y, y - b.y_lo);
+        latest = std::max(latest, signal.range[k] - problem.eps - std::hypot(fx, fy));
+        earliest = std::min(earliest, signal.range[k] + problem.eps - std::hypot(gx, gy));
+      }
+      return latest <= earliest;
+    };
+    const double angle = std::numbers::pi * unit(engine);
+    double point[2] = {sx + 0.01 * std::cos(angle), sy + 0.01 * std::sin(angle)};
+    if (explains(point[0], point[1])) continue;
+    ++missed;
+    const double start[2] = {point[0], point[1]};
+    // The inherited direction points away from the source, so a search of directions would move it.
+    double witness = sx > 0 ? 4.5 : 0.5;
+    const double inherited = witness;
+    ASSERT_EQ(tester.test(signal, boxes, &witness, point), Verdict::kFeasible) << "trial " << trial;
+    EXPECT_TRUE(explains(point[0], point[1])) << "trial " << trial;
+    if (witness == inherited && std::hypot(point[0] - start[0], point[1] - start[1]) < 0.05) ++mended;
+  }
+  EXPECT_GT(missed, 100);
+  EXPECT_GT(mended, missed * 3 / 4) << mended << " of " << missed;
+}
+
 TEST(BandTest, OutsideTheExtentOnlyWhenCertain) {
   auto box = [](double x_lo, double x_hi, double y_lo, double y_hi) {
     ReceiverBox b;

@@ -15,6 +15,8 @@ constexpr std::size_t kMaxRegionCones = 32;  // source_region gives up beyond th
 // Cones this deep and deeper also try the linear relaxation (band_linear.h) before they are split:
 // wider sectors are rarely decided by it (curvature), and it costs several cone tests.
 constexpr int kLinearFromDepth = 4;
+constexpr int kRepairSteps = 5;          // Newton steps that try to mend an inherited source
+constexpr double kRepairOvershoot = 2.0;  // each aims past a gap of zero, into the tolerance
 // From this depth on, an undecided cone whose sector is longer along its rays than across is split
 // in distance from the focus rather than in direction: with wide cells the bands leave long thin
 // sectors, whose bounds over the whole length stay loose however narrow the directions get.
@@ -109,6 +111,34 @@ bool boxes_explain(const SignalData& signal, const std::vector<ReceiverBox>& box
   return latest <= earliest;  // false for NaN
 }
 
+// How far the source (x, y) is from explaining the signal with the exact condition: the latest
+// earliest emission less the earliest latest one (at most 0: it explains it), and the gradient of
+// that difference in (x, y) (from the two receivers that set it; zero where it is not smooth).
+double emission_gap(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len, double x,
+                    double y, double* gx, double* gy) {
+  double latest = -kernel::kInfinity, earliest = kernel::kInfinity;
+  double late_x = 0, late_y = 0, early_x = 0, early_y = 0;  // gradients of the two bounds
+  for (std::size_t k = 0; k < signal.heard.size(); ++k) {
+    const ReceiverBox& r = boxes[static_cast<std::size_t>(signal.heard[k])];
+    // The farthest corner and the nearest point of the box, and the distances to them.
+    const double fx = x - (x - r.x_lo > r.x_hi - x ? r.x_lo : r.x_hi);
+    const double fy = y - (y - r.y_lo > r.y_hi - y ? r.y_lo : r.y_hi);
+    const double nx = x - std::clamp(x, r.x_lo, r.x_hi), ny = y - std::clamp(y, r.y_lo, r.y_hi);
+    const double far = std::sqrt(fx * fx + fy * fy), near = std::sqrt(nx * nx + ny * ny);
+    const double lower = signal.range[k] - eps_len - far, upper = signal.range[k] + eps_len - near;
+    if (lower > latest) {
+      latest = lower;
+      late_x = far > 0 ? -fx / far : 0, late_y = far > 0 ? -fy / far : 0;
+    }
+    if (upper < earliest) {
+      earliest = upper;
+      early_x = near > 0 ? -nx / near : 0, early_y = near > 0 ? -ny / near : 0;
+    }
+  }
+  *gx = late_x - early_x, *gy = late_y - early_y;
+  return latest - earliest;
+}
+
 // A source along direction t that satisfies the exact condition for every receiver: among a few
 // points of the stretch of rho that the focus bands allow, the first where an emission time fits.
 bool feasible_point(const Band<double>* bands, int count, const Member<double>* members, double t,
@@ -192,10 +222,27 @@ Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverB
   // The source that explained the signal in the parent cell often still does (sources lie within
   // the extent of receiver 1, the origin); checking it needs neither members nor bands.
   const double eps_len = problem_.speed_per_unit * problem_.eps;
-  if (point && point[0] * point[0] + point[1] * point[1] <= problem_.extent * problem_.extent &&
-      boxes_explain(signal, boxes, eps_len, point[0], point[1])) {
-    last_x_ = point[0], last_y_ = point[1];
-    return Verdict::kFeasible;
+  const double extent2 = problem_.extent * problem_.extent;
+  if (point && point[0] * point[0] + point[1] * point[1] <= extent2) {
+    if (boxes_explain(signal, boxes, eps_len, point[0], point[1])) {
+      last_x_ = point[0], last_y_ = point[1];
+      return Verdict::kFeasible;
+    }
+    // A few Newton steps on the emission gap usually bring the parent's source back into the
+    // child's tolerance, which spares the search of directions.
+    double x = point[0], y = point[1];
+    for (int step = 0; step < kRepairSteps; ++step) {
+      double gx, gy;
+      const double gap = emission_gap(signal, boxes, eps_len, x, y, &gx, &gy);
+      const double norm2 = gx * gx + gy * gy;
+      if (!(gap > 0) || !(norm2 > 1e-12)) break;
+      const double scale = kRepairOvershoot * gap / norm2;
+      x -= scale * gx, y -= scale * gy;
+      if (x * x + y * y <= extent2 && boxes_explain(signal, boxes, eps_len, x, y)) {
+        last_x_ = x, last_y_ = y;
+        return Verdict::kFeasible;
+      }
+    }
   }
   const int count = static_cast<int>(signal.heard.size()) - 1;
   if (members_.size() < signal.heard.size()) bands_.resize(signal.heard.size()), members_.resize(signal.heard.size());
