@@ -139,6 +139,22 @@ double emission_gap(const SignalData& signal, const std::vector<ReceiverBox>& bo
   return latest - earliest;
 }
 
+// Up to `steps` Newton steps on the emission gap from (x, y), each aimed past a gap of zero into
+// the tolerance; true, with (x, y) there, as soon as a point within the extent explains the signal.
+bool mend(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len, double extent2, int steps,
+          double* x, double* y) {
+  for (int step = 0; step < steps; ++step) {
+    double gx, gy;
+    const double gap = emission_gap(signal, boxes, eps_len, *x, *y, &gx, &gy);
+    const double norm2 = gx * gx + gy * gy;
+    if (!(gap > 0) || !(norm2 > 1e-12)) return false;
+    const double scale = kRepairOvershoot * gap / norm2;
+    *x -= scale * gx, *y -= scale * gy;
+    if (*x * *x + *y * *y <= extent2 && boxes_explain(signal, boxes, eps_len, *x, *y)) return true;
+  }
+  return false;
+}
+
 // A source along direction t that satisfies the exact condition for every receiver: among a few
 // points of the stretch of rho that the focus bands allow, the first where an emission time fits.
 bool feasible_point(const Band<double>* bands, int count, const Member<double>* members, double t,
@@ -231,17 +247,9 @@ Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverB
     // A few Newton steps on the emission gap usually bring the parent's source back into the
     // child's tolerance, which spares the search of directions.
     double x = point[0], y = point[1];
-    for (int step = 0; step < kRepairSteps; ++step) {
-      double gx, gy;
-      const double gap = emission_gap(signal, boxes, eps_len, x, y, &gx, &gy);
-      const double norm2 = gx * gx + gy * gy;
-      if (!(gap > 0) || !(norm2 > 1e-12)) break;
-      const double scale = kRepairOvershoot * gap / norm2;
-      x -= scale * gx, y -= scale * gy;
-      if (x * x + y * y <= extent2 && boxes_explain(signal, boxes, eps_len, x, y)) {
-        last_x_ = x, last_y_ = y;
-        return Verdict::kFeasible;
-      }
+    if (mend(signal, boxes, eps_len, extent2, kRepairSteps, &x, &y)) {
+      last_x_ = x, last_y_ = y;
+      return Verdict::kFeasible;
     }
   }
   const int count = static_cast<int>(signal.heard.size()) - 1;
