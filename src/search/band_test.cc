@@ -12,11 +12,11 @@ namespace {
 constexpr int kMaxConeDepth = 12;      // below 2^-12 of a side, give up and keep the box
 constexpr int kInitialCones = 8;       // half-sides of the square: 45 degrees each
 constexpr std::size_t kMaxRegionCones = 32;  // source_region gives up beyond this many open cones
+constexpr int kMendSteps = 5;           // Newton steps that try to mend an inherited source
+constexpr double kMendOvershoot = 2.0;  // each aims at minus the gap: past zero, into the tolerance
 // Cones this deep and deeper also try the linear relaxation (band_linear.h) before they are split:
 // wider sectors are rarely decided by it (curvature), and it costs several cone tests.
 constexpr int kLinearFromDepth = 4;
-constexpr int kRepairSteps = 5;          // Newton steps that try to mend an inherited source
-constexpr double kRepairOvershoot = 2.0;  // each aims past a gap of zero, into the tolerance
 // From this depth on, an undecided cone whose sector is longer along its rays than across is split
 // in distance from the focus rather than in direction: with wide cells the bands leave long thin
 // sectors, whose bounds over the whole length stay loose however narrow the directions get.
@@ -139,16 +139,17 @@ double emission_gap(const SignalData& signal, const std::vector<ReceiverBox>& bo
   return latest - earliest;
 }
 
-// Up to `steps` Newton steps on the emission gap from (x, y), each aimed past a gap of zero into
-// the tolerance; true, with (x, y) there, as soon as a point within the extent explains the signal.
-bool mend(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len, double extent2, int steps,
-          double* x, double* y) {
-  for (int step = 0; step < steps; ++step) {
+// Up to kMendSteps Newton steps on the emission gap from (x, y), each aimed past a gap of zero
+// into the tolerance; true, with (x, y) there, as soon as a point within the extent explains the
+// signal.
+bool mend(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len, double extent2, double* x,
+          double* y) {
+  for (int step = 0; step < kMendSteps; ++step) {
     double gx, gy;
     const double gap = emission_gap(signal, boxes, eps_len, *x, *y, &gx, &gy);
     const double norm2 = gx * gx + gy * gy;
     if (!(gap > 0) || !(norm2 > 1e-12)) return false;
-    const double scale = kRepairOvershoot * gap / norm2;
+    const double scale = kMendOvershoot * gap / norm2;
     *x -= scale * gx, *y -= scale * gy;
     if (*x * *x + *y * *y <= extent2 && boxes_explain(signal, boxes, eps_len, *x, *y)) return true;
   }
@@ -247,7 +248,7 @@ Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverB
     // A few Newton steps on the emission gap usually bring the parent's source back into the
     // child's tolerance, which spares the search of directions.
     double x = point[0], y = point[1];
-    if (mend(signal, boxes, eps_len, extent2, kRepairSteps, &x, &y)) {
+    if (mend(signal, boxes, eps_len, extent2, &x, &y)) {
       last_x_ = x, last_y_ = y;
       return Verdict::kFeasible;
     }
