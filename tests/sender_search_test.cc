@@ -90,6 +90,50 @@ TEST(RingTest, NeverPrunesWhatBruteForceExplainsAndCertifiesItsEmpties) {
   EXPECT_GT(feasible, 20);
 }
 
+// A position inherited from the parent cell that misses the rings narrowly is mended by a few
+// Newton steps: the test returns a position that satisfies every ring (checked here against the
+// boxes) without searching quadrants.
+TEST(RingTest, MendsAnInheritedPositionThatMissesNarrowly) {
+  std::mt19937 engine(3);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  RingProblem problem;
+  problem.eps = 1e-6;
+  problem.extent = 2;
+  problem.bound = 3;
+  RingTester tester(problem);
+  int missed = 0, mended = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const double qx = unit(engine), qy = unit(engine);
+    std::vector<PointBox> boxes;
+    std::vector<Ring> rings;
+    for (int k = 0; k < 4; ++k) {
+      const double x = 1.5 * unit(engine), y = 1.5 * unit(engine), w = 0.1 * unit(engine);
+      boxes.push_back(box_around(x, y, 0.003, w - 0.001, w + 0.001));
+      rings.push_back({k, std::hypot(qx - x, qy - y) + w, false});
+    }
+    // Whether (x, y) satisfies every ring for some centre in its box and offset in its range.
+    auto fits = [&](double x, double y) {
+      for (const Ring& ring : rings) {
+        const PointBox& p = boxes[static_cast<std::size_t>(ring.point)];
+        const double gx = std::max({p.x_lo - x, x - p.x_hi, 0.0}), gy = std::max({p.y_lo - y, y - p.y_hi, 0.0});
+        const double fx = std::max(p.x_hi - x, x - p.x_lo), fy = std::max(p.y_hi - y, y - p.y_lo);
+        if (std::hypot(gx, gy) > ring.time + problem.eps - p.w_lo) return false;
+        if (std::hypot(fx, fy) < ring.time - problem.eps - p.w_hi) return false;
+      }
+      return true;
+    };
+    const double angle = 3.14159 * unit(engine);
+    double wx = qx + 0.02 * std::cos(angle), wy = qy + 0.02 * std::sin(angle);
+    if (fits(wx, wy)) continue;
+    ++missed;
+    ASSERT_EQ(tester.test(rings, boxes, &wx, &wy), Verdict::kFeasible) << "trial " << trial;
+    EXPECT_TRUE(fits(wx, wy)) << "trial " << trial;
+    if (tester.last_quadrants() == 0) ++mended;
+  }
+  EXPECT_GT(missed, 100);
+  EXPECT_GT(mended, missed * 3 / 4) << mended << " of " << missed;
+}
+
 // Exact arithmetic decides what rounding cannot: the doubles 0.6 and 0.8 lie 4.4e-17 outside the
 // unit circle in squared distance, less than the rounding of any double product there (2.2e-16),
 // while the point (0, 1) lies exactly on it.

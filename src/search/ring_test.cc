@@ -10,6 +10,7 @@ namespace {
 
 constexpr int kMaxDepth = 40;        // quadrants below 2^-40 of the bound: give up, keep the box
 constexpr int kMaxQuads = 1 << 18;   // quadrants per test: give up, keep the box
+constexpr int kMendSteps = 5;        // Newton steps that try to mend an inherited point
 
 // Whether the point (x, y) satisfies every ring for some centre in its box: the distances from a
 // point to a box fill [nearest, farthest].
@@ -24,6 +25,51 @@ bool point_fits(const std::vector<Ring>& rings, const std::vector<PointBox>& box
     if (fx * fx + fy * fy < lo[k] * lo[k]) return false;
   }
   return true;
+}
+
+// The largest violation of a ring at (x, y) (at most 0: the point satisfies them all), its
+// gradient in (x, y), and the room on the ring's other side: a distance to a box that exceeds the
+// ring's outer radius can fall by up to `room` more before the farthest point of the box falls
+// inside the inner one (and likewise outwards).
+double ring_gap(const std::vector<Ring>& rings, const std::vector<PointBox>& boxes, const double* lo,
+                const double* hi, double x, double y, double* gx, double* gy, double* room) {
+  double worst = -kernel::kInfinity;
+  *gx = *gy = *room = 0;
+  for (std::size_t k = 0; k < rings.size(); ++k) {
+    const PointBox& p = boxes[static_cast<std::size_t>(rings[k].point)];
+    const double nx = x - std::clamp(x, p.x_lo, p.x_hi), ny = y - std::clamp(y, p.y_lo, p.y_hi);
+    const double fx = x - (x - p.x_lo > p.x_hi - x ? p.x_lo : p.x_hi);
+    const double fy = y - (y - p.y_lo > p.y_hi - y ? p.y_lo : p.y_hi);
+    const double near = std::sqrt(nx * nx + ny * ny), far = std::sqrt(fx * fx + fy * fy);
+    if (near - hi[k] > worst) {
+      worst = near - hi[k];
+      *gx = near > 0 ? nx / near : 0, *gy = near > 0 ? ny / near : 0;
+      *room = far - lo[k];
+    }
+    if (lo[k] - far > worst) {
+      worst = lo[k] - far;
+      *gx = far > 0 ? -fx / far : 0, *gy = far > 0 ? -fy / far : 0;
+      *room = hi[k] - near;
+    }
+  }
+  return worst;
+}
+
+// Up to kMendSteps Newton steps on ring_gap from (x, y), each aimed at the middle between the
+// violated side of the worst ring and its other side (rings can be thinner than the miss, so a
+// fixed overshoot would cross them); true, with (x, y) there, once every ring is satisfied.
+bool mend(const std::vector<Ring>& rings, const std::vector<PointBox>& boxes, const double* lo, const double* hi,
+          double* x, double* y) {
+  for (int step = 0; step < kMendSteps; ++step) {
+    double gx, gy, room;
+    const double gap = ring_gap(rings, boxes, lo, hi, *x, *y, &gx, &gy, &room);
+    const double norm2 = gx * gx + gy * gy;
+    if (!(gap > 0) || !(norm2 > 1e-12)) return false;
+    const double scale = std::max(gap, 0.5 * (gap + room)) / norm2;
+    *x -= scale * gx, *y -= scale * gy;
+    if (point_fits(rings, boxes, lo, hi, *x, *y)) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -45,7 +91,15 @@ Verdict RingTester::test(const std::vector<Ring>& rings, const std::vector<Point
     lo_[k] = d - tau - p.w_hi;
     hi_[k] = d + tau - p.w_lo;
   }
-  if (std::isfinite(*wx) && point_fits(rings, boxes, lo_.data(), hi_.data(), *wx, *wy)) return Verdict::kFeasible;
+  quadrants_ = 0;
+  if (std::isfinite(*wx) && std::isfinite(*wy)) {
+    if (point_fits(rings, boxes, lo_.data(), hi_.data(), *wx, *wy)) return Verdict::kFeasible;
+    double x = *wx, y = *wy;
+    if (mend(rings, boxes, lo_.data(), hi_.data(), &x, &y)) {
+      *wx = x, *wy = y;
+      return Verdict::kFeasible;
+    }
+  }
 
   const double b = problem_.bound;
   stack_.assign(1, Quad{-b, b, -b, b, 0});
@@ -54,6 +108,7 @@ Verdict RingTester::test(const std::vector<Ring>& rings, const std::vector<Point
   while (!stack_.empty()) {
     const Quad q = stack_.back();
     stack_.pop_back();
+    ++quadrants_;
     bool outside = false;
     for (std::size_t k = 0; k < rings.size() && !outside; ++k) {
       outside = kernel::quad_outside_ring<kernel::DoubleOps, double>(

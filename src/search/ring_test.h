@@ -52,6 +52,10 @@ class RingTester {
   // without the intervals first. For tests and diagnostics; slow.
   bool certify_last_empty_exactly(const std::vector<Ring>& rings, const std::vector<PointBox>& boxes) const;
 
+  // Quadrants the last test() visited: 0 when the given position, or one mended from it by a few
+  // Newton steps, satisfied every ring.
+  int last_quadrants() const { return quadrants_; }
+
  private:
   struct Quad {
     double x_lo, x_hi, y_lo, y_hi;
@@ -60,6 +64,7 @@ class RingTester {
   const RingProblem& problem_;
   std::vector<double> lo_, hi_;  // each ring's distance range, double precision
   std::vector<Quad> stack_, empty_leaves_;
+  int quadrants_ = 0;
 };
 
 // Certified: true only if no point of box a is within `distance` of a point of box b.
