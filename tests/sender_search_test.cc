@@ -134,6 +134,37 @@ TEST(RingTest, MendsAnInheritedPositionThatMissesNarrowly) {
   EXPECT_GT(mended, missed * 3 / 4) << mended << " of " << missed;
 }
 
+// Rings from exact distances to point boxes meet in a sliver: the quadtree finds a point of it
+// rather than following a quadrant along its edge to the depth limit ("unknown").
+TEST(RingTest, FindsThinFeasibleSetsWithoutReachingTheDepthLimit) {
+  std::mt19937 engine(7);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  RingProblem problem;
+  problem.eps = 1e-9;
+  problem.extent = 2;
+  problem.bound = 3;
+  RingTester tester(problem);
+  int feasible = 0, unknown = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const double qx = unit(engine), qy = unit(engine);
+    std::vector<PointBox> boxes;
+    std::vector<Ring> rings;
+    for (int k = 0; k < 3; ++k) {
+      const double x = 1.5 * unit(engine), y = 1.5 * unit(engine);
+      boxes.push_back(box_around(x, y, 1e-4 * std::abs(unit(engine))));
+      rings.push_back({k, std::hypot(qx - x, qy - y), false});
+    }
+    double wx = std::nan(""), wy = wx;
+    const Verdict verdict = tester.test(rings, boxes, &wx, &wy);
+    EXPECT_NE(verdict, Verdict::kEmpty) << "trial " << trial;  // (qx, qy) satisfies them
+    feasible += verdict == Verdict::kFeasible;
+    unknown += verdict == Verdict::kUnknown;
+  }
+  // Following one child at a time, 97 of these 200 ended unknown; with the children's centres
+  // checked before any is split, 16.
+  EXPECT_GT(feasible, 170) << unknown << " unknown";
+}
+
 // Exact arithmetic decides what rounding cannot: the doubles 0.6 and 0.8 lie 4.4e-17 outside the
 // unit circle in squared distance, less than the rounding of any double product there (2.2e-16),
 // while the point (0, 1) lies exactly on it.

@@ -124,6 +124,18 @@ Verdict RingTester::test(const std::vector<Ring>& rings, const std::vector<Point
       return Verdict::kFeasible;
     }
     if (q.depth >= kMaxDepth || ++quads > kMaxQuads) return Verdict::kUnknown;
+    // The children's centres before any child is split: depth first, a quadrant that straddles
+    // the edge of a thin feasible set would otherwise be followed along that edge to the depth
+    // limit while a sibling's centre lies inside (most "unknown" verdicts on TDOA m = 3 were so).
+    const double qx = 0.25 * (q.x_hi - q.x_lo), qy = 0.25 * (q.y_hi - q.y_lo);
+    for (const double cx : {mx - qx, mx + qx}) {
+      for (const double cy : {my - qy, my + qy}) {
+        if (point_fits(rings, boxes, lo_.data(), hi_.data(), cx, cy)) {
+          *wx = cx, *wy = cy;
+          return Verdict::kFeasible;
+        }
+      }
+    }
     stack_.push_back({mx, q.x_hi, my, q.y_hi, q.depth + 1});
     stack_.push_back({q.x_lo, mx, my, q.y_hi, q.depth + 1});
     stack_.push_back({mx, q.x_hi, q.y_lo, my, q.depth + 1});
