@@ -84,20 +84,26 @@ bool brute_force_feasible(const std::vector<ReceiverBox>& boxes, const SignalDat
   });
 }
 
-// Whether some source on a polar grid admits an emission time for some receiver positions in
-// their boxes (the exact per-signal condition, with distances to the boxes themselves).
+// Whether the source (sx, sy) admits an emission time for some receiver positions in their boxes
+// (the exact per-signal condition, with distances to the boxes themselves).
+bool explains_in_boxes(const std::vector<ReceiverBox>& boxes, const SignalData& signal, double eps, double sx,
+                       double sy) {
+  double latest = -1e300, earliest = 1e300;
+  for (std::size_t k = 0; k < signal.heard.size(); ++k) {
+    const ReceiverBox& b = boxes[static_cast<std::size_t>(signal.heard[k])];
+    const double gx = std::max({b.x_lo - sx, sx - b.x_hi, 0.0}), gy = std::max({b.y_lo - sy, sy - b.y_hi, 0.0});
+    const double fx = std::max(b.x_hi - sx, sx - b.x_lo), fy = std::max(b.y_hi - sy, sy - b.y_lo);
+    latest = std::max(latest, signal.range[k] - eps - std::hypot(fx, fy));
+    earliest = std::min(earliest, signal.range[k] + eps - std::hypot(gx, gy));
+  }
+  return latest <= earliest;
+}
+
+// Whether some source on a polar grid explains the signal so.
 bool brute_force_feasible_in_boxes(const std::vector<ReceiverBox>& boxes, const SignalData& signal, double extent,
                                    double eps) {
   return somewhere_on_polar_grid(extent, 360, 300, [&](double sx, double sy) {
-    double latest = -1e300, earliest = 1e300;
-    for (std::size_t k = 0; k < signal.heard.size(); ++k) {
-      const ReceiverBox& b = boxes[static_cast<std::size_t>(signal.heard[k])];
-      const double gx = std::max({b.x_lo - sx, sx - b.x_hi, 0.0}), gy = std::max({b.y_lo - sy, sy - b.y_hi, 0.0});
-      const double fx = std::max(b.x_hi - sx, sx - b.x_lo), fy = std::max(b.y_hi - sy, sy - b.y_lo);
-      latest = std::max(latest, signal.range[k] - eps - std::hypot(fx, fy));
-      earliest = std::min(earliest, signal.range[k] + eps - std::hypot(gx, gy));
-    }
-    return latest <= earliest;
+    return explains_in_boxes(boxes, signal, eps, sx, sy);
   });
 }
 
@@ -261,8 +267,6 @@ TEST(BandTest, NeverPrunesWhatBruteForceExplainsOnWideBoxes) {
   EXPECT_GT(feasible, 20);
 }
 
-// A receiver box is pruned for lying beyond the extent only when certainly beyond: a box whose
-// nearest point is exactly at the extent, or closer by less than the rounding, is kept.
 // A source inherited from the parent cell that misses the child's tolerance is mended by a few
 // Newton steps: the test returns a source near it that explains the signal (checked here
 // independently) without searching directions, so the inherited direction stays as it was.
@@ -281,17 +285,7 @@ TEST(BandTest, MendsAnInheritedSourceThatMissesNarrowly) {
     std::vector<double> times;
     for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy));
     const SignalData signal = signal_of(times);
-    auto explains = [&](double x, double y) {
-      double latest = -1e300, earliest = 1e300;
-      for (std::size_t k = 0; k < boxes.size(); ++k) {
-        const ReceiverBox& b = boxes[k];
-        const double gx = std::max({b.x_lo - x, x - b.x_hi, 0.0}), gy = std::max({b.y_lo - y, y - b.y_hi, 0.0});
-        const double fx = std::max(b.x_hi - x, x - b.x_lo), fy = std::max(b.y_hi - y, y - b.y_lo);
-        latest = std::max(latest, signal.range[k] - problem.eps - std::hypot(fx, fy));
-        earliest = std::min(earliest, signal.range[k] + problem.eps - std::hypot(gx, gy));
-      }
-      return latest <= earliest;
-    };
+    auto explains = [&](double x, double y) { return explains_in_boxes(boxes, signal, problem.eps, x, y); };
     const double angle = std::numbers::pi * unit(engine);
     double point[2] = {sx + 0.01 * std::cos(angle), sy + 0.01 * std::sin(angle)};
     if (explains(point[0], point[1])) continue;
@@ -308,6 +302,8 @@ TEST(BandTest, MendsAnInheritedSourceThatMissesNarrowly) {
   EXPECT_GT(mended, missed * 3 / 4) << mended << " of " << missed;
 }
 
+// A receiver box is pruned for lying beyond the extent only when certainly beyond: a box whose
+// nearest point is exactly at the extent, or closer by less than the rounding, is kept.
 TEST(BandTest, OutsideTheExtentOnlyWhenCertain) {
   auto box = [](double x_lo, double x_hi, double y_lo, double y_hi) {
     ReceiverBox b;

@@ -29,6 +29,15 @@ PointBox box_around(double x, double y, double half, double w_lo = 0, double w_h
   return {x - half, x + half, y - half, y + half, w_lo, w_hi};
 }
 
+// Free points within the square [-3, 3]^2, extent rings of radius 2.
+RingProblem square_problem(double eps) {
+  RingProblem problem;
+  problem.eps = eps;
+  problem.extent = 2;
+  problem.bound = 3;
+  return problem;
+}
+
 // Brute force on a fine grid: a position whose distance to each ring's box centre lies in the
 // ring's range (so it explains the rings for the centres themselves).
 bool brute_force_feasible(const std::vector<Ring>& rings, const std::vector<PointBox>& boxes,
@@ -54,10 +63,7 @@ bool brute_force_feasible(const std::vector<Ring>& rings, const std::vector<Poin
 TEST(RingTest, NeverPrunesWhatBruteForceExplainsAndCertifiesItsEmpties) {
   std::mt19937 engine(11);
   std::uniform_real_distribution<double> unit(-1, 1), share(0, 1);
-  RingProblem problem;
-  problem.eps = 0.02;
-  problem.extent = 2;
-  problem.bound = 3;
+  const RingProblem problem = square_problem(0.02);
   RingTester tester(problem);
   int empty = 0, feasible = 0;
   for (int trial = 0; trial < 150; ++trial) {
@@ -96,10 +102,7 @@ TEST(RingTest, NeverPrunesWhatBruteForceExplainsAndCertifiesItsEmpties) {
 TEST(RingTest, MendsAnInheritedPositionThatMissesNarrowly) {
   std::mt19937 engine(3);
   std::uniform_real_distribution<double> unit(-1, 1);
-  RingProblem problem;
-  problem.eps = 1e-6;
-  problem.extent = 2;
-  problem.bound = 3;
+  const RingProblem problem = square_problem(1e-6);
   RingTester tester(problem);
   int missed = 0, mended = 0;
   for (int trial = 0; trial < 200; ++trial) {
@@ -139,10 +142,7 @@ TEST(RingTest, MendsAnInheritedPositionThatMissesNarrowly) {
 TEST(RingTest, FindsThinFeasibleSetsWithoutReachingTheDepthLimit) {
   std::mt19937 engine(7);
   std::uniform_real_distribution<double> unit(-1, 1);
-  RingProblem problem;
-  problem.eps = 1e-9;
-  problem.extent = 2;
-  problem.bound = 3;
+  const RingProblem problem = square_problem(1e-9);
   RingTester tester(problem);
   int feasible = 0, unknown = 0;
   for (int trial = 0; trial < 200; ++trial) {
