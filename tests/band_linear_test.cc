@@ -163,7 +163,8 @@ TEST(LinearRelaxation, OneHalfPlaneAloneExcludesTheBox) {
         kernel::LinearPiece<IntervalOps, Interval> enclosed;
         enclosed.hx = Interval(piece.hx), enclosed.hy = Interval(piece.hy);
         for (int c = 0; c < piece.count; ++c) {
-          enclosed.planes[c] = {Interval(piece.planes[c].ax), Interval(piece.planes[c].ay), Interval(piece.planes[c].b)};
+          const kernel::HalfPlane<double>& h = piece.planes[c];
+          enclosed.planes[c] = {Interval(h.ax), Interval(h.ay), Interval(h.b)};
         }
         EXPECT_TRUE(kernel::farkas_excludes(enclosed, farkas)) << ax << " " << ay << " " << gap;
       }

@@ -155,7 +155,9 @@ void linear_relaxation(const Members& members, int member_count, double x_lo, do
   const int k = std::min(member_count, kMaxLinearMembers);
   const NT reach = Ops::sqrt(piece->hx * piece->hx + piece->hy * piece->hy);
   LinearBounds<NT> bounds[kMaxLinearMembers];
-  for (int i = 0; i < k; ++i) bounds[i] = linear_bounds<Ops>(members[i], piece->s0x, piece->s0y, piece->hx, piece->hy, reach);
+  for (int i = 0; i < k; ++i) {
+    bounds[i] = linear_bounds<Ops>(members[i], piece->s0x, piece->s0y, piece->hx, piece->hy, reach);
+  }
   for (int i = 0; i < k; ++i) {
     for (int l = 0; l < k; ++l) {
       if (i != l) piece->planes[piece->count++] = pair_plane(members[i], bounds[i], members[l], bounds[l]);
