@@ -39,18 +39,23 @@ bool RingTester::certify_last_empty(const std::vector<Ring>& rings, const std::v
   struct Piece {
     double x_lo, x_hi, y_lo, y_hi;
     int extra;
+    int ring;  // the ring the double pass found it outside of (-1: none), tried first
   };
   std::vector<Piece> pieces;
-  for (const Quad& q : empty_leaves_) pieces.push_back({q.x_lo, q.x_hi, q.y_lo, q.y_hi, 0});
+  for (const Quad& q : empty_leaves_) pieces.push_back({q.x_lo, q.x_hi, q.y_lo, q.y_hi, 0, q.ring});
   std::vector<QuadPiece> undecided;
+  auto outside_ring = [&](const Piece& q, std::size_t k) {
+    return kernel::quad_outside_ring<IntervalOps, Interval>(q.x_lo, q.x_hi, q.y_lo, q.y_hi,
+                                                            boxes[static_cast<std::size_t>(rings[k].point)],
+                                                            Interval(lo[k]), Interval(hi[k]));
+  };
   while (!pieces.empty()) {
     const Piece q = pieces.back();
     pieces.pop_back();
-    bool outside = false;
+    const bool hinted = q.ring >= 0 && static_cast<std::size_t>(q.ring) < rings.size();
+    bool outside = hinted && outside_ring(q, static_cast<std::size_t>(q.ring));
     for (std::size_t k = 0; k < rings.size() && !outside; ++k) {
-      outside = kernel::quad_outside_ring<IntervalOps, Interval>(q.x_lo, q.x_hi, q.y_lo, q.y_hi,
-                                                                 boxes[static_cast<std::size_t>(rings[k].point)],
-                                                                 Interval(lo[k]), Interval(hi[k]));
+      if (!hinted || k != static_cast<std::size_t>(q.ring)) outside = outside_ring(q, k);
     }
     if (outside) continue;
     if (q.extra >= kExtraDepth) {
@@ -60,10 +65,10 @@ bool RingTester::certify_last_empty(const std::vector<Ring>& rings, const std::v
       continue;
     }
     const double mx = 0.5 * (q.x_lo + q.x_hi), my = 0.5 * (q.y_lo + q.y_hi);
-    pieces.push_back({q.x_lo, mx, q.y_lo, my, q.extra + 1});
-    pieces.push_back({mx, q.x_hi, q.y_lo, my, q.extra + 1});
-    pieces.push_back({q.x_lo, mx, my, q.y_hi, q.extra + 1});
-    pieces.push_back({mx, q.x_hi, my, q.y_hi, q.extra + 1});
+    pieces.push_back({q.x_lo, mx, q.y_lo, my, q.extra + 1, q.ring});
+    pieces.push_back({mx, q.x_hi, q.y_lo, my, q.extra + 1, q.ring});
+    pieces.push_back({q.x_lo, mx, my, q.y_hi, q.extra + 1, q.ring});
+    pieces.push_back({mx, q.x_hi, my, q.y_hi, q.extra + 1, q.ring});
   }
   return undecided.empty() || (problem_.exact_fallback && exactly_outside(problem_, rings, boxes, undecided));
 }

@@ -109,13 +109,16 @@ Verdict RingTester::test(const std::vector<Ring>& rings, const std::vector<Point
     const Quad q = stack_.back();
     stack_.pop_back();
     ++quadrants_;
-    bool outside = false;
-    for (std::size_t k = 0; k < rings.size() && !outside; ++k) {
-      outside = kernel::quad_outside_ring<kernel::DoubleOps, double>(
-          q.x_lo, q.x_hi, q.y_lo, q.y_hi, boxes[static_cast<std::size_t>(rings[k].point)], lo_[k], hi_[k]);
+    int outside = -1;  // the ring it lies outside of
+    for (std::size_t k = 0; k < rings.size() && outside < 0; ++k) {
+      if (kernel::quad_outside_ring<kernel::DoubleOps, double>(
+              q.x_lo, q.x_hi, q.y_lo, q.y_hi, boxes[static_cast<std::size_t>(rings[k].point)], lo_[k], hi_[k])) {
+        outside = static_cast<int>(k);
+      }
     }
-    if (outside) {
+    if (outside >= 0) {
       empty_leaves_.push_back(q);
+      empty_leaves_.back().ring = outside;
       continue;
     }
     const double mx = 0.5 * (q.x_lo + q.x_hi), my = 0.5 * (q.y_lo + q.y_hi);

@@ -60,6 +60,7 @@ class RingTester {
   struct Quad {
     double x_lo, x_hi, y_lo, y_hi;
     int depth;
+    int ring = -1;  // in a proof: the ring it lies outside of in double precision, tried first
   };
   const RingProblem& problem_;
   std::vector<double> lo_, hi_;  // each ring's distance range, double precision
