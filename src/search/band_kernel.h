@@ -46,6 +46,15 @@ struct DoubleOps {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
+// The offsets (x, y) - N and (x, y) - F from the point N of the box [x_lo, x_hi] x [y_lo, y_hi]
+// nearest to (x, y) and from its corner F farthest from it: their lengths are the least and the
+// greatest distance, and their directions those distances' gradients.
+inline void box_offsets(double x_lo, double x_hi, double y_lo, double y_hi, double x, double y, double* nx,
+                        double* ny, double* fx, double* fy) {
+  *nx = x - std::clamp(x, x_lo, x_hi), *ny = y - std::clamp(y, y_lo, y_hi);
+  *fx = x - (x - x_lo > x_hi - x ? x_lo : x_hi), *fy = y - (y - y_lo > y_hi - y ? y_lo : y_hi);
+}
+
 // One band of one signal around the focus, in the form the cone test uses.
 template <class NT>
 struct Band {

@@ -120,10 +120,8 @@ double emission_gap(const SignalData& signal, const std::vector<ReceiverBox>& bo
   double late_x = 0, late_y = 0, early_x = 0, early_y = 0;  // gradients of the two bounds
   for (std::size_t k = 0; k < signal.heard.size(); ++k) {
     const ReceiverBox& r = boxes[static_cast<std::size_t>(signal.heard[k])];
-    // The farthest corner and the nearest point of the box, and the distances to them.
-    const double fx = x - (x - r.x_lo > r.x_hi - x ? r.x_lo : r.x_hi);
-    const double fy = y - (y - r.y_lo > r.y_hi - y ? r.y_lo : r.y_hi);
-    const double nx = x - std::clamp(x, r.x_lo, r.x_hi), ny = y - std::clamp(y, r.y_lo, r.y_hi);
+    double nx, ny, fx, fy;
+    kernel::box_offsets(r.x_lo, r.x_hi, r.y_lo, r.y_hi, x, y, &nx, &ny, &fx, &fy);
     const double far = std::sqrt(fx * fx + fy * fy), near = std::sqrt(nx * nx + ny * ny);
     const double lower = signal.range[k] - eps_len - far, upper = signal.range[k] + eps_len - near;
     if (lower > latest) {
@@ -141,19 +139,19 @@ double emission_gap(const SignalData& signal, const std::vector<ReceiverBox>& bo
 
 // Up to kMendSteps Newton steps on the emission gap from (x, y), each aimed past a gap of zero
 // into the tolerance; true, with (x, y) there, as soon as a point within the extent explains the
-// signal.
+// signal. A gap of at most 0 is the exact condition of boxes_explain (same distances; the sign of
+// a difference of doubles is exact), so each point is evaluated once.
 bool mend(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len, double extent2, double* x,
           double* y) {
-  for (int step = 0; step < kMendSteps; ++step) {
+  for (int step = 0;; ++step) {
     double gx, gy;
     const double gap = emission_gap(signal, boxes, eps_len, *x, *y, &gx, &gy);
+    if (step > 0 && gap <= 0) return *x * *x + *y * *y <= extent2;
     const double norm2 = gx * gx + gy * gy;
-    if (!(gap > 0) || !(norm2 > 1e-12)) return false;
+    if (step == kMendSteps || !(gap > 0) || !(norm2 > 1e-12)) return false;
     const double scale = kMendOvershoot * gap / norm2;
     *x -= scale * gx, *y -= scale * gy;
-    if (*x * *x + *y * *y <= extent2 && boxes_explain(signal, boxes, eps_len, *x, *y)) return true;
   }
-  return false;
 }
 
 // A source along direction t that satisfies the exact condition for every receiver: among a few

@@ -37,9 +37,8 @@ double ring_gap(const std::vector<Ring>& rings, const std::vector<PointBox>& box
   *gx = *gy = *room = 0;
   for (std::size_t k = 0; k < rings.size(); ++k) {
     const PointBox& p = boxes[static_cast<std::size_t>(rings[k].point)];
-    const double nx = x - std::clamp(x, p.x_lo, p.x_hi), ny = y - std::clamp(y, p.y_lo, p.y_hi);
-    const double fx = x - (x - p.x_lo > p.x_hi - x ? p.x_lo : p.x_hi);
-    const double fy = y - (y - p.y_lo > p.y_hi - y ? p.y_lo : p.y_hi);
+    double nx, ny, fx, fy;
+    kernel::box_offsets(p.x_lo, p.x_hi, p.y_lo, p.y_hi, x, y, &nx, &ny, &fx, &fy);
     const double near = std::sqrt(nx * nx + ny * ny), far = std::sqrt(fx * fx + fy * fy);
     if (near - hi[k] > worst) {
       worst = near - hi[k];
@@ -122,7 +121,8 @@ Verdict RingTester::test(const std::vector<Ring>& rings, const std::vector<Point
       continue;
     }
     const double mx = 0.5 * (q.x_lo + q.x_hi), my = 0.5 * (q.y_lo + q.y_hi);
-    if (point_fits(rings, boxes, lo_.data(), hi_.data(), mx, my)) {
+    // Below the root, this centre was checked when the parent was split (and did not fit).
+    if (q.depth == 0 && point_fits(rings, boxes, lo_.data(), hi_.data(), mx, my)) {
       *wx = mx, *wy = my;
       return Verdict::kFeasible;
     }
@@ -130,9 +130,9 @@ Verdict RingTester::test(const std::vector<Ring>& rings, const std::vector<Point
     // The children's centres before any child is split: depth first, a quadrant that straddles
     // the edge of a thin feasible set would otherwise be followed along that edge to the depth
     // limit while a sibling's centre lies inside (most "unknown" verdicts on TDOA m = 3 were so).
-    const double qx = 0.25 * (q.x_hi - q.x_lo), qy = 0.25 * (q.y_hi - q.y_lo);
-    for (const double cx : {mx - qx, mx + qx}) {
-      for (const double cy : {my - qy, my + qy}) {
+    // (Computed as each child computes its own centre, so that the child need not check it again.)
+    for (const double cx : {0.5 * (q.x_lo + mx), 0.5 * (mx + q.x_hi)}) {
+      for (const double cy : {0.5 * (q.y_lo + my), 0.5 * (my + q.y_hi)}) {
         if (point_fits(rings, boxes, lo_.data(), hi_.data(), cx, cy)) {
           *wx = cx, *wy = cy;
           return Verdict::kFeasible;
