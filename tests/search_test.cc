@@ -877,6 +877,61 @@ TEST(ReceiverSearch, NodeLimitGivesIncompleteWithOpenCells) {
   EXPECT_EQ(search_receivers(instance, options).status, SearchStatus::kIncomplete);
 }
 
+// A stopped search whose clusters do not verify (or which has none yet) offers the best fit it
+// found in its smallest open cells, checked like a representative; stopped where the depth-first
+// search works near the truth, that fit is the solution.
+TEST(ReceiverSearch, StoppedSearchOffersTheBestConfigurationSoFar) {
+  SimulationOptions simulation;
+  simulation.signals = 20;
+  simulation.seed = 20002;
+  const Simulation s = simulate(simulation);
+  SearchOptions options;
+  options.eps = 1e-9;
+  options.width = 1e-3;
+  options.threads = 1;  // node limits then stop at the same node
+  const SearchResult full = search_receivers(s.instance, options);
+  ASSERT_EQ(full.status, SearchStatus::kUnique);
+  EXPECT_FALSE(full.best_so_far);  // only stopped searches offer one
+  bool found_truth = false;
+  for (const double share : {0.1, 0.5, 0.6, 0.7, 0.8}) {
+    options.max_nodes = static_cast<std::int64_t>(share * static_cast<double>(full.nodes));
+    const SearchResult result = search_receivers(s.instance, options);
+    ASSERT_EQ(result.status, SearchStatus::kIncomplete) << share;
+    bool cluster_verified = false;
+    for (const SearchCluster& cluster : result.clusters) cluster_verified |= cluster.representative.verified;
+    if (cluster_verified) {
+      EXPECT_FALSE(result.best_so_far) << share;
+      continue;
+    }
+    if (result.clusters.empty()) {
+      ASSERT_TRUE(result.best_so_far) << share;
+    }
+    if (!result.best_so_far) continue;
+    const Solution& best = *result.best_so_far;
+    const VerifyReport report = verify_configuration(s.instance, best.configuration, 1e-9);
+    EXPECT_EQ(best.verified, report.pass) << share;
+    EXPECT_DOUBLE_EQ(best.max_residual, report.max_residual) << share;
+    for (const SearchCluster& cluster : result.clusters) {
+      EXPECT_LT(best.max_residual, cluster.representative.max_residual) << share;
+    }
+    ASSERT_TRUE(best.box) << share;
+    bool from_open = false;
+    for (const Box& cell : result.open) from_open |= cell.lower == best.box->lower && cell.upper == best.box->upper;
+    EXPECT_TRUE(from_open) << share;
+    EXPECT_FALSE(best.note.empty());
+    // The result file lists it after the clusters' representatives.
+    const Result file = result.to_result(s.instance);
+    ASSERT_EQ(file.solutions.size(), result.clusters.size() + 1);
+    EXPECT_EQ(file.solutions.back().note, best.note);
+    if (best.verified) {
+      const Eigen::VectorXd x = search_variables_of(s.instance, SearchSide::kReceivers, best.configuration);
+      EXPECT_LT((x - truth_coordinates(s.truth)).cwiseAbs().maxCoeff(), 1e-6) << share;
+      found_truth = true;
+    }
+  }
+  EXPECT_TRUE(found_truth);
+}
+
 // A stopped breadth-first search reports what is undecided coarsely (a cell whose children were
 // not all tested, as one box), and still covers the truth: with solution boxes and open cells
 // together.

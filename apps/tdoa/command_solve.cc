@@ -52,6 +52,30 @@ void point_ranges(const Box& hull, int i, std::string* xr, std::string* yr) {
   if (i >= 2) *yr = coordinate_range(hull.lower(x + 1), hull.upper(x + 1));
 }
 
+// The receivers of a solution, with their ranges in `hull` where the receivers were searched.
+void print_receivers(const Instance& instance, const Solution& s, const Box* hull) {
+  std::printf("  %-12s %14s %14s   %-26s %-26s\n", "receiver", "x", "y", hull ? "x range" : "", hull ? "y range" : "");
+  for (int i = 0; i < instance.num_receivers(); ++i) {
+    std::string xr, yr;
+    if (hull) point_ranges(*hull, i, &xr, &yr);
+    std::printf("  %-12s %14.6g %14.6g   %-26s %-26s\n", instance.receivers[static_cast<std::size_t>(i)].c_str(),
+                s.configuration.receivers(0, i), s.configuration.receivers(1, i), xr.c_str(), yr.c_str());
+  }
+}
+
+// The searched coordinates of a box, wrapped (senders' gauge; a = the anchor receiver, w = emission times).
+void print_searched(const SearchResult& result, const std::string& label, const Box& box) {
+  std::string line = "  " + label + ":";
+  const std::string indent(line.size(), ' ');
+  for (std::size_t v = 0; v < result.variables.size(); ++v) {
+    const std::string item = " " + result.variables[v] + " " +
+                             coordinate_range(box.lower(static_cast<Eigen::Index>(v)), box.upper(static_cast<Eigen::Index>(v)));
+    if (line.size() + item.size() > 100) std::cout << line << "\n", line = indent;
+    line += item;
+  }
+  std::cout << line << "\n";
+}
+
 void print_summary(const Instance& instance, const SearchResult& result) {
   std::cout << result.brief_report();
   const bool senders = result.side == SearchSide::kSenders;
@@ -67,25 +91,15 @@ void print_summary(const Instance& instance, const SearchResult& result) {
     }
     // Ranges are those of the searched side, in its own gauge; the representative is in the
     // receivers' gauge either way.
-    std::printf("  %-12s %14s %14s   %-26s %-26s\n", "receiver", "x", "y", senders ? "" : "x range",
-                senders ? "" : "y range");
-    for (int i = 0; i < instance.num_receivers(); ++i) {
-      std::string xr, yr;
-      if (!senders) point_ranges(cluster.hull, i, &xr, &yr);
-      std::printf("  %-12s %14.6g %14.6g   %-26s %-26s\n", instance.receivers[static_cast<std::size_t>(i)].c_str(),
-                  s.configuration.receivers(0, i), s.configuration.receivers(1, i), xr.c_str(), yr.c_str());
-    }
-    if (!senders) continue;
-    // The searched coordinates (senders' gauge; a = the anchor receiver, w = emission times).
-    std::string line = "  searched:";
-    for (std::size_t v = 0; v < result.variables.size(); ++v) {
-      const std::string item = " " + result.variables[v] + " " +
-                               coordinate_range(cluster.hull.lower(static_cast<Eigen::Index>(v)),
-                                                cluster.hull.upper(static_cast<Eigen::Index>(v)));
-      if (line.size() + item.size() > 100) std::cout << line << "\n", line = "           ";
-      line += item;
-    }
-    std::cout << line << "\n";
+    print_receivers(instance, s, senders ? nullptr : &cluster.hull);
+    if (senders) print_searched(result, "searched", cluster.hull);
+  }
+  if (const std::optional<Solution>& best = result.best_so_far) {
+    std::cout << "best so far (not a cluster; from an open cell of the stopped search): "
+              << (best->verified ? "verified" : "NOT verified") << ", max residual " << figure(best->max_residual) << " "
+              << to_string(instance.time_unit) << ", " << best->configuration.num_sources() << " sources\n";
+    print_receivers(instance, *best, nullptr);
+    if (best->box) print_searched(result, "open cell", *best->box);
   }
 }
 

@@ -99,6 +99,10 @@ struct SearchResult {
   std::vector<SearchCluster> clusters;       // largest first
   std::vector<Box> boxes;                    // with keep_boxes: every solution box, cluster by cluster
   std::vector<Box> open;                     // INCOMPLETE: cells not yet decided
+  // INCOMPLETE, when no cluster's representative verifies: a configuration fitted in one of the
+  // smallest open cells that beats every representative (its box is that cell); its note says
+  // whether it explains the data at eps. Not a cluster: other solutions may lie in open cells.
+  std::optional<Solution> best_so_far;
   std::int64_t nodes = 0;
   std::int64_t uncertified = 0;              // double said empty, intervals could not confirm: kept
   std::int64_t max_open = 0;                 // most cells created and not yet decided at one time

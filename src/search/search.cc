@@ -15,6 +15,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <numeric>
+#include <optional>
 #include <stdexcept>
 
 namespace tdoa {
@@ -78,6 +81,31 @@ struct Group {
   bool left = false;  // a re-search of it was stopped by a limit: it stays as it is
 };
 
+// A configuration refined from the centre of `box` and checked against the exact inequalities.
+// Refinement works in the receivers' gauge frame and may only move it within (a width around)
+// `region`; otherwise the unrefined start is kept.
+Solution represent(const Instance& instance, const search::Side& side, const Box& box, const Box& region,
+                   const SearchResult& result) {
+  const Configuration start = to_gauge_frame(side.start(box));
+  Configuration refined = start;
+  refine_configuration(instance, &refined);
+  refined = to_gauge_frame(refined);  // refinement may mirror receiver 3 below the x-axis
+  const Eigen::VectorXd x = side.coordinates(refined);
+  // Sources too must stay where the search looked for them: within the extent of receiver 1
+  // (the origin of the gauge frame); refinement can otherwise push one out towards infinity.
+  const bool sources_inside =
+      refined.sources.size() == 0 ||
+      refined.sources.colwise().norm().maxCoeff() <= result.extent * (1 + 1e-9) + result.width;
+  const bool inside = x.allFinite() && sources_inside && ((x - region.lower).array() >= -result.width).all() &&
+                      ((region.upper - x).array() >= -result.width).all();
+  Solution solution;
+  solution.configuration = inside ? refined : start;
+  const VerifyReport report = verify_configuration(instance, solution.configuration, result.eps);
+  solution.max_residual = report.max_residual;
+  solution.verified = report.pass;
+  return solution;
+}
+
 // Clusters, largest first, each with a representative refined from its most central box.
 std::vector<Group> make_clusters(const Instance& instance, const search::Side& side, const std::vector<Box>& leaves,
                                  const SearchResult& result) {
@@ -105,24 +133,7 @@ std::vector<Group> make_clusters(const Instance& instance, const search::Side& s
         best = index;
       }
     }
-    // Refinement works in the receivers' gauge frame, and may only move the representative
-    // within (a width around) its own cluster.
-    const Configuration start = to_gauge_frame(side.start(leaves[static_cast<std::size_t>(best)]));
-    Configuration refined = start;
-    refine_configuration(instance, &refined);
-    const Eigen::VectorXd x = side.coordinates(refined);
-    // Sources too must stay where the search looked for them: within the extent of receiver 1
-    // (the origin of the gauge frame); refinement can otherwise push one out towards infinity.
-    const bool sources_inside =
-        refined.sources.size() == 0 ||
-        refined.sources.colwise().norm().maxCoeff() <= result.extent * (1 + 1e-9) + result.width;
-    const bool inside = x.allFinite() && sources_inside && ((x - cluster.hull.lower).array() >= -result.width).all() &&
-                        ((cluster.hull.upper - x).array() >= -result.width).all();
-    const Configuration& chosen = inside ? refined : start;
-    const VerifyReport report = verify_configuration(instance, chosen, result.eps);
-    cluster.representative.configuration = chosen;
-    cluster.representative.max_residual = report.max_residual;
-    cluster.representative.verified = report.pass;
+    cluster.representative = represent(instance, side, leaves[static_cast<std::size_t>(best)], cluster.hull, result);
     cluster.representative.box = cluster.hull;
     cluster.representative.box_count = cluster.boxes;
     Group entry{std::move(cluster), {}};
@@ -130,6 +141,46 @@ std::vector<Group> make_clusters(const Instance& instance, const search::Side& s
     clusters.push_back(std::move(entry));
   }
   return clusters;
+}
+
+// A stopped search whose clusters have no verified representative (or no clusters at all) still
+// offers the best configuration it can: fits from the centres of the smallest open cells (those the
+// search had split furthest), within the extent, kept if one beats every representative.
+constexpr std::size_t kBestSoFarCells = 4;  // each fit costs up to ~10 ms at m = 20 (the start's grid)
+
+std::optional<Solution> best_so_far(const Instance& instance, const search::Side& side, const SearchResult& result) {
+  double bar = std::numeric_limits<double>::infinity();
+  for (const SearchCluster& cluster : result.clusters) {
+    if (cluster.representative.verified) return std::nullopt;
+    bar = std::min(bar, cluster.representative.max_residual);
+  }
+  std::vector<std::size_t> order(result.open.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  const auto radius = [&result](std::size_t k) {
+    const Box& box = result.open[k];
+    return box.lower.size() == 0 ? 0.0 : 0.5 * (box.upper - box.lower).maxCoeff();
+  };
+  const std::size_t tried = std::min(kBestSoFarCells, order.size());
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(tried), order.end(),
+                    [&](std::size_t a, std::size_t b) { return radius(a) < radius(b) || (radius(a) == radius(b) && a < b); });
+  const Box whole = search::box_of(side.root());
+  std::optional<Solution> best;
+  for (std::size_t k = 0; k < tried; ++k) {
+    const Box& cell = result.open[order[k]];
+    Solution candidate = represent(instance, side, cell, whole, result);
+    if (!(candidate.max_residual < bar)) continue;
+    bar = candidate.max_residual;
+    candidate.box = cell;
+    best = std::move(candidate);
+    if (best->verified) break;
+  }
+  if (best) {
+    best->note = best->verified
+                     ? "best so far: explains the data at eps (verified); found in an open cell of a stopped "
+                       "search, so other solutions may remain in the open cells"
+                     : "best so far: the closest fit in the open cells of a stopped search; not verified at eps";
+  }
+  return best;
 }
 
 // Re-searching clusters whose representative fails at eps (default strategy): at a coarse width a
@@ -260,6 +311,7 @@ SearchResult run_search(const Instance& original, const SearchOptions& options) 
   }
 
   if (exploration.stopped) {
+    result.best_so_far = best_so_far(instance, *side, result);
     result.status = SearchStatus::kIncomplete;
     result.message = "stopped by a limit: " + std::to_string(result.open.size()) + " cells still open";
   } else if (result.clusters.empty()) {
@@ -287,6 +339,11 @@ SearchResult run_search(const Instance& original, const SearchOptions& options) 
   search::unshift_result(original, shift, side->emission_coordinates(), &result);
   int unverified = 0;
   for (const SearchCluster& cluster : result.clusters) unverified += cluster.representative.verified ? 0 : 1;
+  if (result.best_so_far) {
+    result.message += std::string("; best configuration so far ") +
+                      (result.best_so_far->verified ? "verified" : "NOT verified") + ", max residual " +
+                      figure(result.best_so_far->max_residual);
+  }
   if (unverified > 0) {
     result.message += "; " + std::to_string(unverified) + " representative(s) not verified at eps (a smaller "
                       "width may exclude them)";

@@ -41,6 +41,7 @@ Result SearchResult::to_result(const Instance& instance) const {
   result.eps = eps;
   result.box_variables = variables;
   for (const SearchCluster& cluster : clusters) result.solutions.push_back(cluster.representative);
+  if (best_so_far) result.solutions.push_back(*best_so_far);
   result.open = open;
   result.stats.nodes = nodes;
   result.stats.seconds = seconds;

@@ -57,19 +57,22 @@ void unshift_result(const Instance& original, const TimeShift& shift,
   }
   for (Box& box : result->boxes) move_box(moves, &box);
   for (Box& box : result->open) move_box(moves, &box);
-  for (SearchCluster& cluster : result->clusters) {
-    move_box(moves, &cluster.hull);
-    Solution& solution = cluster.representative;
-    if (solution.box) move_box(moves, &*solution.box);
-    for (Box& box : solution.boxes) move_box(moves, &box);
-    Configuration& configuration = solution.configuration;
+  const auto unshift_solution = [&](Solution* solution) {
+    if (solution->box) move_box(moves, &*solution->box);
+    for (Box& box : solution->boxes) move_box(moves, &box);
+    Configuration& configuration = solution->configuration;
     for (Eigen::Index j = 0; j < configuration.emission_times.size(); ++j) {
       configuration.emission_times(j) += shift.offsets[static_cast<std::size_t>(j)];
     }
     const VerifyReport report = verify_configuration(original, configuration, result->eps);
-    solution.max_residual = report.max_residual;
-    solution.verified = report.pass;
+    solution->max_residual = report.max_residual;
+    solution->verified = report.pass;
+  };
+  for (SearchCluster& cluster : result->clusters) {
+    move_box(moves, &cluster.hull);
+    unshift_solution(&cluster.representative);
   }
+  if (result->best_so_far) unshift_solution(&*result->best_so_far);
 }
 
 }  // namespace tdoa::search

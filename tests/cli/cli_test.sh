@@ -114,6 +114,8 @@ expect 0 "^AMBIGUOUS: 5 cluster.s.; 4 representative.s. not verified" -- \
 expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/solved.json" "$data/unit-disc.truth.json" --max-error 1e-6
 expect 5 "^INCOMPLETE: stopped by a limit" -- "$tdoa" solve "$data/unit-disc.csv" --max-nodes 500 -q -o "$work/partial.json"
 expect 0 '"status": "INCOMPLETE"' -- cat "$work/partial.json"
+# ... with the best configuration it found so far, as the last solution with a note saying so.
+expect 0 '"note": "best so far' -- cat "$work/partial.json"
 expect 0 "wrote" -- "$tdoa" simulate -m 12 --seed 5 -o "$work/twelve"
 awk -F, 'BEGIN { OFS = "," } $1 == "s4" { $3 = $3 + 0.5 } { print }' "$work/twelve.csv" >"$work/broken.csv"
 expect 4 "^INFEASIBLE: proven" -- "$tdoa" solve "$work/broken.csv" --eps 1e-3 --width 1e-2 -q -o "$work/none.json"
