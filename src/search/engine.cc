@@ -15,8 +15,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Depth-first cells above this depth are explored in parallel (fork-join); deeper ones serially.
-constexpr int kParallelDepth = 20;
 constexpr int kCheckEvery = 64;  // nodes between checks of the limits
 
 struct ThreadState {
@@ -122,12 +120,10 @@ class Engine {
     left.depth = cell.depth + 1;
     cell.lo[axis] = middle;
     cell.depth = left.depth;
-    if (left.depth < kParallelDepth) {
-      tbb::parallel_invoke([&] { depth_first(std::move(left)); }, [&] { depth_first(std::move(cell)); });
-    } else {
-      depth_first(std::move(left));
-      depth_first(std::move(cell));
-    }
+    // Fork-join at every depth: a task costs far less than a node's test (microseconds), and
+    // the work can lie deep in one branch (the paving of a solution set, or a proof of
+    // infeasibility just below the optimal eps), which a cut-off depth would leave to one thread.
+    tbb::parallel_invoke([&] { depth_first(std::move(left)); }, [&] { depth_first(std::move(cell)); });
   }
 
   // The paper's strategy: breadth-first, every coordinate halved at once. A stop reports what is
