@@ -4,6 +4,11 @@
 #include <tdoa/simulate.h>
 #include <tdoa/verify.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
 namespace tdoa {
 namespace {
 
@@ -28,6 +33,60 @@ TEST(Refine, ConvergesOnExactData) {
     EXPECT_EQ(start.receivers.col(0).norm(), 0);
     EXPECT_EQ(start.receivers(1, 1), y2);
   }
+}
+
+// Residuals within 1 % of the largest, and the largest, of a configuration.
+int near_largest(const Instance& instance, const Configuration& c, double* largest) {
+  std::vector<double> residuals;
+  for (int j = 0; j < instance.num_signals(); ++j) {
+    for (int i = 0; i < instance.num_receivers(); ++i) {
+      residuals.push_back(std::abs(instance.times(i, j) - c.emission_times(j) -
+                                   (c.receivers.col(i) - c.sources.col(j)).norm() / instance.speed_per_time_unit()));
+    }
+  }
+  *largest = *std::max_element(residuals.begin(), residuals.end());
+  return static_cast<int>(std::count_if(residuals.begin(), residuals.end(), [&](double r) { return r >= 0.99 * *largest; }));
+}
+
+// On jittered data, minimax refinement of the least-squares fit lowers the largest residual by a
+// third (1.4 to 1.6 times on these seeds) and leaves many residuals at that largest value, as an
+// L-infinity optimum does; it stays beside the least-squares fit, in the same gauge.
+TEST(Refine, MinimaxLowersTheLargestResidual) {
+  for (const std::uint64_t seed : {20001, 20002, 20003}) {
+    SimulationOptions options;
+    options.signals = 20;
+    options.seed = seed;
+    options.uniform_noise = 5e-4;
+    const Simulation s = simulate(options);
+    Configuration fit = to_gauge_frame(s.truth);
+    refine_configuration(s.instance, &fit);
+    double least_squares = 0;
+    const int active_before = near_largest(s.instance, fit, &least_squares);
+    Configuration tight = fit;
+    const MinimaxSummary summary = refine_max_residual(s.instance, &tight);
+    double largest = 0;
+    const int active = near_largest(s.instance, tight, &largest);
+    EXPECT_DOUBLE_EQ(summary.initial_max, least_squares) << seed;
+    EXPECT_DOUBLE_EQ(summary.final_max, largest) << seed;
+    EXPECT_LT(largest, 0.8 * least_squares) << seed;
+    EXPECT_LT(active_before, 5) << seed;
+    EXPECT_GE(active, 12) << seed;
+    EXPECT_TRUE(verify_configuration(s.instance, tight, 1.001 * largest).pass) << seed;
+    EXPECT_LT((tight.receivers - fit.receivers).cwiseAbs().maxCoeff(), 0.05) << seed;
+    EXPECT_EQ(tight.receivers.col(0).norm(), 0);
+    EXPECT_EQ(tight.receivers(1, 1), fit.receivers(1, 1));
+  }
+}
+
+// Where the residuals are at rounding level already, it changes nothing for the worse.
+TEST(Refine, MinimaxKeepsAnExactFit) {
+  SimulationOptions options;
+  options.signals = 10;
+  const Simulation s = simulate(options);
+  Configuration c = to_gauge_frame(s.truth);
+  const MinimaxSummary summary = refine_max_residual(s.instance, &c);
+  EXPECT_LE(summary.final_max, summary.initial_max);
+  EXPECT_LT(summary.final_max, 1e-12);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <tdoa/best_fit.h>
 #include <tdoa/configuration.h>
 #include <tdoa/verify.h>
+#include <tdoa/refine.h>
 #include <tdoa/search.h>
 #include <tdoa/instance_io.h>
 #include <tdoa/simulate.h>
@@ -993,6 +994,36 @@ TEST(BestFit, ReportsOnlyWhatItProved) {
     EXPECT_FALSE(fit.message.empty());
   }
   EXPECT_LE(fit.searches, 4);
+}
+
+// eps auto on jittered data: the way up verifies the minimax fit, whose max residual is well
+// below the least-squares fit's, and the way down proves eps below it infeasible, with boxes
+// finer than the width the user gave. (Before 2026-12-18 the first probe that neither excluded
+// nor verified ended it, at a relative gap of 0.75 on this seed.)
+TEST(BestFit, BracketsTheOptimumOfJitteredData) {
+  SimulationOptions options;
+  options.signals = 20;
+  options.seed = 20001;
+  options.uniform_noise = 5e-4;
+  const Simulation s = simulate(options);
+  Configuration least_squares = to_gauge_frame(s.truth);
+  refine_configuration(s.instance, &least_squares);
+  const double least_squares_max = verify_configuration(s.instance, least_squares, 1).max_residual;
+  BestFitOptions fit_options;
+  fit_options.search.width = 1e-3;
+  fit_options.max_searches = 4;  // up, a quarter of eps_hi, then two bisections
+  const BestFitResult fit = fit_eps(s.instance, fit_options);
+  ASSERT_TRUE(fit.bracketed) << fit.message;
+  EXPECT_EQ(fit.searches, 4);
+  EXPECT_LT(fit.eps_hi, 0.8 * least_squares_max);
+  EXPECT_LT(fit.eps_lo, fit.eps_hi);
+  EXPECT_LT((fit.eps_hi - fit.eps_lo) / fit.eps_hi, 0.3) << fit.message;
+  bool verified = false;
+  for (const SearchCluster& cluster : fit.at_hi.clusters) {
+    verified = verified || (cluster.representative.verified && cluster.representative.max_residual == fit.eps_hi &&
+                            verified_explains(s.instance, cluster.representative.configuration, fit.eps_hi));
+  }
+  EXPECT_TRUE(verified);
 }
 
 }  // namespace

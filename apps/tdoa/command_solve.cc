@@ -207,7 +207,8 @@ Run add_solve_command(CLI::App& app) {
       write_result(result.to_result(instance), a->out);
       std::cout << "wrote " << a->out << "\n";
     }
-    if (auto_eps && !fit.bracketed) return static_cast<int>(ExitCode::kIncomplete);
+    // A bracket wider than asked for is what a limit left: proven, but not the optimum.
+    if (auto_eps && !fit.closed) return static_cast<int>(ExitCode::kIncomplete);
     switch (result.status) {
       case SearchStatus::kInfeasible: return static_cast<int>(ExitCode::kNoSolution);
       case SearchStatus::kIncomplete: return static_cast<int>(ExitCode::kIncomplete);

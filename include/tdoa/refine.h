@@ -1,4 +1,5 @@
-// Least-squares refinement of a configuration over all heard entries (Levenberg-Marquardt).
+// Refinement of a configuration over all heard entries: least squares (Levenberg-Marquardt), and
+// the largest residual (minimax).
 #pragma once
 
 #include <tdoa/configuration.h>
@@ -24,5 +25,27 @@ struct RefineSummary {
 // sources and, in TDOA mode, the emission times. The configuration must match the instance.
 RefineSummary refine_configuration(const Instance& instance, Configuration* configuration,
                                    const RefineOptions& options = {});
+
+struct MinimaxOptions {
+  int max_rounds = 60;            // linearizations
+  int lawson_iterations = 20;     // reweightings of each linearized problem
+  double initial_lambda = 1e-6;   // damping, relative to the diagonal of the weighted J^T J
+  double tolerance = 1e-6;        // stop when a round lowers the max residual by less than this fraction
+};
+
+struct MinimaxSummary {
+  int rounds = 0;
+  double initial_max = 0;         // max |residual| (time units)
+  double final_max = 0;
+};
+
+// Lowers the largest |t_ij - u_j - |M_i - S_j| / c| over the same unknowns as
+// refine_configuration, from a nearby start (a least-squares fit, say): each round linearizes
+// the residuals and approaches the linear minimax step by Lawson's iteratively reweighted least
+// squares; a step is taken only if the true max residual falls. The eps at which a configuration
+// verifies is its max residual, so this is what `--eps auto` and representatives that miss eps
+// after least squares need. A local method: it certifies nothing.
+MinimaxSummary refine_max_residual(const Instance& instance, Configuration* configuration,
+                                   const MinimaxOptions& options = {});
 
 }  // namespace tdoa

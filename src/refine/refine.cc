@@ -54,58 +54,141 @@ double cost_of(const Instance& instance, const Configuration& c) {
   return cost;
 }
 
+// The residuals t_ij - u_j - |M_i - S_j| / c over the heard entries and their Jacobian in the
+// free unknowns (unknowns_of), for any configuration matching the instance.
+class Residuals {
+ public:
+  Residuals(const Instance& instance, const Configuration& c) : instance_(instance), dim_(c.dim()) {
+    if (c.dim() != instance.dim || c.num_receivers() != instance.num_receivers() ||
+        c.num_sources() != instance.num_signals()) {
+      throw std::invalid_argument("refine: configuration does not match the instance");
+    }
+    unknowns_ = unknowns_of(instance, dim_);
+    receiver_column_.assign(static_cast<std::size_t>(instance.num_receivers() * dim_), -1);
+    source_column_.assign(static_cast<std::size_t>(instance.num_signals() * dim_), -1);
+    emission_column_.assign(static_cast<std::size_t>(instance.num_signals()), -1);
+    for (std::size_t k = 0; k < unknowns_.size(); ++k) {
+      const Unknown& u = unknowns_[k];
+      const int col = static_cast<int>(k);
+      if (u.kind == Unknown::kReceiver) receiver_column_[static_cast<std::size_t>(u.index * dim_ + u.axis)] = col;
+      if (u.kind == Unknown::kSource) source_column_[static_cast<std::size_t>(u.index * dim_ + u.axis)] = col;
+      if (u.kind == Unknown::kEmission) emission_column_[static_cast<std::size_t>(u.index)] = col;
+    }
+    for (int j = 0; j < instance.num_signals(); ++j) {
+      rows_ += instance.num_heard(j);
+      row_signal_.insert(row_signal_.end(), static_cast<std::size_t>(instance.num_heard(j)), j);
+    }
+    for (const Unknown& u : unknowns_) receiver_unknowns_ += u.kind == Unknown::kReceiver ? 1 : 0;
+    block_ = dim_ + (instance.mode == Mode::kTdoa ? 1 : 0);
+  }
+
+  // The unknowns are the receivers' coordinates, then per signal a block of `block()` (its
+  // source, and its emission time for TDOA); each row involves the receivers and one block.
+  int receiver_unknowns() const { return receiver_unknowns_; }
+  int block() const { return block_; }
+  int signal_of_row(int row) const { return row_signal_[static_cast<std::size_t>(row)]; }
+  int signals() const { return instance_.num_signals(); }
+
+  int rows() const { return rows_; }
+  int cols() const { return static_cast<int>(unknowns_.size()); }
+
+  void evaluate(const Configuration& c, Eigen::VectorXd* residual, Eigen::MatrixXd* jacobian) const {
+    const double speed = instance_.speed_per_time_unit();
+    residual->resize(rows_);
+    if (jacobian) jacobian->setZero(rows_, cols());
+    int row = 0;
+    for (int j = 0; j < instance_.num_signals(); ++j) {
+      const double u = instance_.mode == Mode::kToa ? 0.0 : c.emission_times(j);
+      for (int i = 0; i < instance_.num_receivers(); ++i) {
+        if (!instance_.heard(i, j)) continue;
+        const Eigen::VectorXd diff = c.receivers.col(i) - c.sources.col(j);
+        const double distance = diff.norm();
+        (*residual)(row) = instance_.times(i, j) - u - distance / speed;
+        if (jacobian) {
+          const Eigen::VectorXd gradient =
+              distance > 0 ? Eigen::VectorXd(diff / (speed * distance)) : Eigen::VectorXd::Zero(dim_);
+          for (int a = 0; a < dim_; ++a) {
+            const int rc = receiver_column_[static_cast<std::size_t>(i * dim_ + a)];
+            if (rc >= 0) (*jacobian)(row, rc) = -gradient(a);
+            (*jacobian)(row, source_column_[static_cast<std::size_t>(j * dim_ + a)]) = gradient(a);
+          }
+          if (const int ec = emission_column_[static_cast<std::size_t>(j)]; ec >= 0) (*jacobian)(row, ec) = -1;
+        }
+        ++row;
+      }
+    }
+  }
+
+  Configuration moved(const Configuration& c, const Eigen::VectorXd& step) const {
+    Configuration trial = c;
+    for (int k = 0; k < cols(); ++k) value_of(trial, unknowns_[static_cast<std::size_t>(k)]) += step(k);
+    return trial;
+  }
+
+ private:
+  const Instance& instance_;
+  int dim_;
+  std::vector<Unknown> unknowns_;
+  std::vector<int> receiver_column_, source_column_, emission_column_;
+  std::vector<int> row_signal_;
+  int rows_ = 0, receiver_unknowns_ = 0, block_ = 0;
+};
+
+// The step of damped, weighted Gauss-Newton: (N + lambda diag N) step = -J^T W r with
+// N = J^T W J, solved by eliminating each signal's block (a Schur complement on the receivers),
+// since a row involves only the receivers and one signal: tens of times fewer operations than
+// the dense normal equations at m = 20.
+Eigen::VectorXd damped_step(const Residuals& layout, const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& residual,
+                            const Eigen::VectorXd& weights, double lambda) {
+  const int r = layout.receiver_unknowns(), b = layout.block(), m = layout.signals();
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(r, r);
+  Eigen::VectorXd ga = Eigen::VectorXd::Zero(r);
+  std::vector<Eigen::MatrixXd> coupling(static_cast<std::size_t>(m), Eigen::MatrixXd::Zero(r, b));
+  std::vector<Eigen::MatrixXd> own(static_cast<std::size_t>(m), Eigen::MatrixXd::Zero(b, b));
+  std::vector<Eigen::VectorXd> gown(static_cast<std::size_t>(m), Eigen::VectorXd::Zero(b));
+  for (int row = 0; row < layout.rows(); ++row) {
+    const auto j = static_cast<std::size_t>(layout.signal_of_row(row));
+    const Eigen::RowVectorXd jr = jacobian.row(row).head(r);
+    const Eigen::RowVectorXd js = jacobian.row(row).segment(r + static_cast<int>(j) * b, b);
+    const double w = weights(row);
+    a.noalias() += w * jr.transpose() * jr;
+    coupling[j].noalias() += w * jr.transpose() * js;
+    own[j].noalias() += w * js.transpose() * js;
+    ga -= w * residual(row) * jr.transpose();
+    gown[j] -= w * residual(row) * js.transpose();
+  }
+  a.diagonal() += lambda * (a.diagonal().array() + 1e-30).matrix();
+  Eigen::MatrixXd schur = a;
+  Eigen::VectorXd rhs = ga;
+  std::vector<Eigen::LDLT<Eigen::MatrixXd>> blocks;
+  blocks.reserve(static_cast<std::size_t>(m));
+  for (std::size_t j = 0; j < static_cast<std::size_t>(m); ++j) {
+    own[j].diagonal() += lambda * (own[j].diagonal().array() + 1e-30).matrix();
+    blocks.emplace_back(own[j]);
+    schur -= coupling[j] * blocks[j].solve(coupling[j].transpose());
+    rhs -= coupling[j] * blocks[j].solve(gown[j]);
+  }
+  Eigen::VectorXd step(layout.cols());
+  step.head(r) = schur.ldlt().solve(rhs);
+  for (std::size_t j = 0; j < static_cast<std::size_t>(m); ++j) {
+    step.segment(r + static_cast<int>(j) * b, b) = blocks[j].solve(gown[j] - coupling[j].transpose() * step.head(r));
+  }
+  return step;
+}
+
 }  // namespace
 
 RefineSummary refine_configuration(const Instance& instance, Configuration* configuration,
                                    const RefineOptions& options) {
   Configuration& c = *configuration;
-  const int dim = c.dim();
-  if (dim != instance.dim || c.num_receivers() != instance.num_receivers() ||
-      c.num_sources() != instance.num_signals()) {
-    throw std::invalid_argument("refine_configuration: configuration does not match the instance");
-  }
-  const std::vector<Unknown> unknowns = unknowns_of(instance, dim);
-  std::vector<int> column(static_cast<std::size_t>(instance.num_receivers() * dim), -1);
-  std::vector<int> source_column(static_cast<std::size_t>(instance.num_signals() * dim), -1);
-  std::vector<int> emission_column(static_cast<std::size_t>(instance.num_signals()), -1);
-  for (std::size_t k = 0; k < unknowns.size(); ++k) {
-    const Unknown& u = unknowns[k];
-    const int col = static_cast<int>(k);
-    if (u.kind == Unknown::kReceiver) column[static_cast<std::size_t>(u.index * dim + u.axis)] = col;
-    if (u.kind == Unknown::kSource) source_column[static_cast<std::size_t>(u.index * dim + u.axis)] = col;
-    if (u.kind == Unknown::kEmission) emission_column[static_cast<std::size_t>(u.index)] = col;
-  }
-  int rows = 0;
-  for (int j = 0; j < instance.num_signals(); ++j) rows += instance.num_heard(j);
-  const int cols = static_cast<int>(unknowns.size());
-  const double speed = instance.speed_per_time_unit();
-
+  const Residuals residuals(instance, c);
   RefineSummary summary;
   summary.initial_cost = summary.final_cost = cost_of(instance, c);
   double lambda = options.initial_lambda;
-  Eigen::MatrixXd jacobian(rows, cols);
-  Eigen::VectorXd residual(rows);
+  Eigen::MatrixXd jacobian;
+  Eigen::VectorXd residual;
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
-    jacobian.setZero();
-    int row = 0;
-    for (int j = 0; j < instance.num_signals(); ++j) {
-      const double u = instance.mode == Mode::kToa ? 0.0 : c.emission_times(j);
-      for (int i = 0; i < instance.num_receivers(); ++i) {
-        if (!instance.heard(i, j)) continue;
-        const Eigen::VectorXd diff = c.receivers.col(i) - c.sources.col(j);
-        const double distance = diff.norm();
-        residual(row) = instance.times(i, j) - u - distance / speed;
-        const Eigen::VectorXd gradient =
-            distance > 0 ? Eigen::VectorXd(diff / (speed * distance)) : Eigen::VectorXd::Zero(dim);
-        for (int a = 0; a < dim; ++a) {
-          const int rc = column[static_cast<std::size_t>(i * dim + a)];
-          if (rc >= 0) jacobian(row, rc) = -gradient(a);
-          jacobian(row, source_column[static_cast<std::size_t>(j * dim + a)]) = gradient(a);
-        }
-        if (emission_column[static_cast<std::size_t>(j)] >= 0) jacobian(row, emission_column[static_cast<std::size_t>(j)]) = -1;
-        ++row;
-      }
-    }
+    residuals.evaluate(c, &residual, &jacobian);
     const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
     const Eigen::VectorXd gradient = jacobian.transpose() * residual;
     const double cost = 0.5 * residual.squaredNorm();
@@ -114,8 +197,7 @@ RefineSummary refine_configuration(const Instance& instance, Configuration* conf
       Eigen::MatrixXd damped = normal;
       damped.diagonal() += lambda * (normal.diagonal().array() + 1e-30).matrix();
       const Eigen::VectorXd step = damped.ldlt().solve(-gradient);
-      Configuration trial = c;
-      for (int k = 0; k < cols; ++k) value_of(trial, unknowns[static_cast<std::size_t>(k)]) += step(k);
+      Configuration trial = residuals.moved(c, step);
       const double trial_cost = cost_of(instance, trial);
       if (std::isfinite(trial_cost) && trial_cost < cost) {
         c = std::move(trial);
@@ -131,6 +213,58 @@ RefineSummary refine_configuration(const Instance& instance, Configuration* conf
     if (!improved || summary.converged || summary.final_cost == 0) {
       summary.converged = summary.converged || improved || summary.final_cost == 0;
       break;
+    }
+  }
+  return summary;
+}
+
+MinimaxSummary refine_max_residual(const Instance& instance, Configuration* configuration,
+                                   const MinimaxOptions& options) {
+  Configuration& c = *configuration;
+  const Residuals residuals(instance, c);
+  const int rows = residuals.rows(), cols = residuals.cols();
+  Eigen::MatrixXd jacobian;  // dense, but solved by blocks (damped_step)
+  Eigen::VectorXd residual;
+  residuals.evaluate(c, &residual, nullptr);
+  MinimaxSummary summary;
+  summary.initial_max = summary.final_max = rows > 0 ? residual.cwiseAbs().maxCoeff() : 0.0;
+  if (rows == 0 || !std::isfinite(summary.final_max)) return summary;
+  double lambda = options.initial_lambda;
+  Eigen::VectorXd weights = Eigen::VectorXd::Constant(rows, 1.0 / rows);
+  for (int round = 0; round < options.max_rounds; ++round) {
+    residuals.evaluate(c, &residual, &jacobian);
+    // The linearized problem min max |r + J step| by Lawson's reweighting: weighted least squares
+    // whose weights grow where the linearized residuals are largest. The damping keeps the step
+    // within the region where the linearization holds.
+    Eigen::VectorXd best_step = Eigen::VectorXd::Zero(cols);
+    double best_linear = summary.final_max;
+    for (int inner = 0; inner < options.lawson_iterations; ++inner) {
+      const Eigen::VectorXd step = damped_step(residuals, jacobian, residual, weights, lambda);
+      const Eigen::VectorXd linear = (residual + jacobian * step).cwiseAbs();
+      const double worst = linear.maxCoeff();
+      if (!std::isfinite(worst)) break;
+      if (worst < best_linear) best_linear = worst, best_step = step;
+      weights = weights.cwiseProduct(linear);
+      const double sum = weights.sum();
+      if (!(sum > 0)) break;
+      weights /= sum;
+      weights = weights.cwiseMax(1e-12 / rows);  // a residual at zero can come back
+      weights /= weights.sum();
+    }
+    Eigen::VectorXd trial_residual;
+    const Configuration trial = residuals.moved(c, best_step);
+    residuals.evaluate(trial, &trial_residual, nullptr);
+    const double trial_max = trial_residual.cwiseAbs().maxCoeff();
+    summary.rounds = round + 1;
+    if (std::isfinite(trial_max) && trial_max < summary.final_max) {
+      const double gain = summary.final_max - trial_max;
+      c = trial;
+      summary.final_max = trial_max;
+      lambda = std::max(lambda / 4, 1e-12);
+      if (gain <= options.tolerance * trial_max) break;
+    } else {
+      lambda *= 16;
+      if (lambda > 1e12) break;
     }
   }
   return summary;

@@ -81,26 +81,44 @@ struct Group {
   bool left = false;  // a re-search of it was stopped by a limit: it stays as it is
 };
 
+constexpr double kMinimaxReach = 2;
+
 // A configuration refined from the centre of `box` and checked against the exact inequalities.
 // Refinement works in the receivers' gauge frame and may only move it within (a width around)
-// `region`; otherwise the unrefined start is kept.
+// `region`; otherwise the unrefined start is kept. A least-squares fit that misses eps is then
+// refined for its largest residual: on noisy data it can leave the eps tube where a configuration
+// inside it lies close by.
 Solution represent(const Instance& instance, const search::Side& side, const Box& box, const Box& region,
                    const SearchResult& result) {
+  const auto within = [&](const Configuration& c) {
+    const Eigen::VectorXd x = side.coordinates(c);
+    // Sources too must stay where the search looked for them: within the extent of receiver 1
+    // (the origin of the gauge frame); refinement can otherwise push one out towards infinity.
+    const bool sources_inside =
+        c.sources.size() == 0 || c.sources.colwise().norm().maxCoeff() <= result.extent * (1 + 1e-9) + result.width;
+    return x.allFinite() && sources_inside && ((x - region.lower).array() >= -result.width).all() &&
+           ((region.upper - x).array() >= -result.width).all();
+  };
   const Configuration start = to_gauge_frame(side.start(box));
   Configuration refined = start;
   refine_configuration(instance, &refined);
   refined = to_gauge_frame(refined);  // refinement may mirror receiver 3 below the x-axis
-  const Eigen::VectorXd x = side.coordinates(refined);
-  // Sources too must stay where the search looked for them: within the extent of receiver 1
-  // (the origin of the gauge frame); refinement can otherwise push one out towards infinity.
-  const bool sources_inside =
-      refined.sources.size() == 0 ||
-      refined.sources.colwise().norm().maxCoeff() <= result.extent * (1 + 1e-9) + result.width;
-  const bool inside = x.allFinite() && sources_inside && ((x - region.lower).array() >= -result.width).all() &&
-                      ((region.upper - x).array() >= -result.width).all();
   Solution solution;
-  solution.configuration = inside ? refined : start;
-  const VerifyReport report = verify_configuration(instance, solution.configuration, result.eps);
+  const bool refined_inside = within(refined);
+  solution.configuration = refined_inside ? refined : start;
+  VerifyReport report = verify_configuration(instance, solution.configuration, result.eps);
+  // Only a fit that stayed inside and misses by a little: on jittered data least squares' max
+  // residual was 1.4 to 1.6 times the minimax one; a cluster beside a solution, whose fit left
+  // it, would only pay for a refinement that leaves it too.
+  if (!report.pass && refined_inside && report.max_residual <= kMinimaxReach * result.eps) {
+    Configuration tight = solution.configuration;
+    refine_max_residual(instance, &tight);
+    tight = to_gauge_frame(tight);
+    if (within(tight)) {
+      const VerifyReport tighter = verify_configuration(instance, tight, result.eps);
+      if (tighter.max_residual < report.max_residual) solution.configuration = tight, report = tighter;
+    }
+  }
   solution.max_residual = report.max_residual;
   solution.verified = report.pass;
   return solution;

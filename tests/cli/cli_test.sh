@@ -116,6 +116,9 @@ expect 5 "^INCOMPLETE: stopped by a limit" -- "$tdoa" solve "$data/unit-disc.csv
 expect 0 '"status": "INCOMPLETE"' -- cat "$work/partial.json"
 # ... with the best configuration it found so far, as the last solution with a note saying so.
 expect 0 '"note": "best so far' -- cat "$work/partial.json"
+# eps auto on exact data: verified at rounding level, and nothing below it can be proven: exit 5.
+expect 5 "^eps auto: NOT bracketed: at eps [0-9.e-]* the search neither excluded nor verified" -- \
+  "$tdoa" solve "$data/unit-disc.csv" --eps auto --width 1e-3 -q
 expect 0 "wrote" -- "$tdoa" simulate -m 12 --seed 5 -o "$work/twelve"
 awk -F, 'BEGIN { OFS = "," } $1 == "s4" { $3 = $3 + 0.5 } { print }' "$work/twelve.csv" >"$work/broken.csv"
 expect 4 "^INFEASIBLE: proven" -- "$tdoa" solve "$work/broken.csv" --eps 1e-3 --width 1e-2 -q -o "$work/none.json"
