@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -21,6 +22,7 @@ namespace tdoa::cli {
 namespace {
 
 std::atomic<bool> interrupted{false};
+constexpr double kAutoEpsSeconds = 60;  // --eps auto without --max-seconds
 extern "C" void on_interrupt(int) { interrupted.store(true); }
 
 struct SolveArguments {
@@ -133,7 +135,8 @@ Run add_solve_command(CLI::App& app) {
   command->add_flag("--toa", a->toa, "Known emission times: the times are times of flight (as '# mode: toa')");
   command->add_option("-o,--out", a->out, "Write the result (JSON) here");
   command->add_flag("--boxes", a->boxes, "Include every solution box in the result file");
-  command->add_option("--max-seconds", a->max_seconds, "Stop after this many seconds (INCOMPLETE)");
+  command->add_option("--max-seconds", a->max_seconds,
+                      "Stop after this many seconds (INCOMPLETE); with --eps auto, for the whole bracketing (default 60)");
   command->add_option("--max-nodes", a->max_nodes, "Stop after this many nodes (INCOMPLETE)");
   command->add_option("--max-memory", a->max_memory_mb, "Stop when kept boxes need more MB (INCOMPLETE)")->capture_default_str();
   command->add_flag("-q,--quiet", a->quiet, "No progress line");
@@ -159,6 +162,10 @@ Run add_solve_command(CLI::App& app) {
     options.smear = !a->no_smear;
     options.resolve = !a->no_resolve;
     options.max_seconds = a->max_seconds;
+    // The last probes below the optimal eps grow costly without end, so eps auto has a default
+    // budget for the whole bracketing (said in the output).
+    const bool default_budget = auto_eps && !std::isfinite(a->max_seconds);
+    if (default_budget) options.max_seconds = kAutoEpsSeconds;
     options.max_nodes = a->max_nodes;
     options.max_memory = static_cast<std::int64_t>(a->max_memory_mb * 1024 * 1024);
     options.keep_boxes = a->boxes;
@@ -194,7 +201,9 @@ Run add_solve_command(CLI::App& app) {
     if (auto_eps) {
       const std::string unit = to_string(instance.time_unit);
       std::cout << "eps auto: " << (fit.bracketed ? "" : "NOT bracketed: ") << fit.message << " after "
-                << fit.searches << " searches\n"
+                << fit.searches << " searches"
+                << (default_budget ? " (within the default " + figure(kAutoEpsSeconds) + " s; set --max-seconds)" : "")
+                << "\n"
                 << "  proven infeasible at eps " << exact(fit.eps_lo) << " " << unit << "\n"
                 << "  verified feasible at eps " << exact(fit.eps_hi) << " " << unit << "\n";
       if (fit.eps_hi == 0) {
