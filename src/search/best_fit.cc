@@ -1,4 +1,5 @@
 #include <tdoa/best_fit.h>
+#include "search/refined_inside.h"
 #include <tdoa/refine.h>
 #include <tdoa/verify.h>
 
@@ -40,12 +41,10 @@ void tighten_representatives(const Instance& instance, SearchResult* result) {
     Configuration tight = representative.configuration;
     refine_max_residual(instance, &tight);
     tight = to_gauge_frame(tight);
-    const Eigen::VectorXd x = search_variables_of(instance, result->side, tight);
-    const bool inside = x.allFinite() && ((x - cluster.hull.lower).array() >= -result->width).all() &&
-                        ((cluster.hull.upper - x).array() >= -result->width).all() &&
-                        (tight.sources.size() == 0 ||
-                         tight.sources.colwise().norm().maxCoeff() <= result->extent * (1 + 1e-9) + result->width);
-    if (!inside) continue;
+    if (!search::refined_inside(search_variables_of(instance, result->side, tight), tight, cluster.hull,
+                                result->extent, result->width)) {
+      continue;
+    }
     const VerifyReport report = verify_configuration(instance, tight, result->eps);
     if (report.pass && report.max_residual < representative.max_residual) {
       representative.configuration = tight;

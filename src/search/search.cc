@@ -3,6 +3,7 @@
 // each, and decides the status.
 #include "search/clusters.h"
 #include "search/engine.h"
+#include "search/refined_inside.h"
 #include "search/search_side.h"
 #include "search/time_shift.h"
 
@@ -91,13 +92,7 @@ constexpr double kMinimaxReach = 2;
 Solution represent(const Instance& instance, const search::Side& side, const Box& box, const Box& region,
                    const SearchResult& result) {
   const auto within = [&](const Configuration& c) {
-    const Eigen::VectorXd x = side.coordinates(c);
-    // Sources too must stay where the search looked for them: within the extent of receiver 1
-    // (the origin of the gauge frame); refinement can otherwise push one out towards infinity.
-    const bool sources_inside =
-        c.sources.size() == 0 || c.sources.colwise().norm().maxCoeff() <= result.extent * (1 + 1e-9) + result.width;
-    return x.allFinite() && sources_inside && ((x - region.lower).array() >= -result.width).all() &&
-           ((region.upper - x).array() >= -result.width).all();
+    return search::refined_inside(side.coordinates(c), c, region, result.extent, result.width);
   };
   const Configuration start = to_gauge_frame(side.start(box));
   Configuration refined = start;
