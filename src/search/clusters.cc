@@ -24,24 +24,24 @@ bool touching(const Box& a, const Box& b, double tolerance) {
   return true;
 }
 
-}  // namespace
+void unite(std::vector<int>& parent, int a, int b) {
+  const int ra = find(parent, a), rb = find(parent, b);
+  if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+}
 
-// Boxes are bucketed on a grid whose cells are at least as wide as any box in each coordinate,
-// so a box can touch only boxes in its own or an adjacent bucket: 3^d lookups per box instead of
-// comparing all pairs. Above kMaxGridDims coordinates a sweep along the widest coordinate is used.
-constexpr int kMaxGridDims = 7;
-
-// Hash of a bucket's integer coordinates. Collisions only cost a touching() test, which decides.
+// Hash of a bucket's integer coordinates. Collisions only cost a comparison of coordinates.
 std::uint64_t bucket_hash(const std::int64_t* key, int dims) {
   std::uint64_t h = 1469598103934665603ull;
   for (int k = 0; k < dims; ++k) h = (h ^ static_cast<std::uint64_t>(key[k])) * 1099511628211ull;
   return h;
 }
 
-void unite(std::vector<int>& parent, int a, int b) {
-  const int ra = find(parent, a), rb = find(parent, b);
-  if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
-}
+}  // namespace
+
+// Boxes are bucketed on a grid whose cells are at least as wide as any box in each coordinate,
+// so a box can touch only boxes in its own or an adjacent bucket: 3^d lookups per bucket instead of
+// comparing all pairs. Above kMaxGridDims coordinates a sweep along the widest coordinate is used.
+constexpr int kMaxGridDims = 7;
 
 std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, double tolerance) {
   const int count = static_cast<int>(boxes.size());
@@ -62,69 +62,88 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
     // every box doing so, and a pair of buckets already known to lie in one component is skipped
     // without comparing their boxes (millions of boxes pave a solution set with noisy data).
     struct Bucket {
-      std::vector<std::int64_t> key;
       std::vector<int> members;
       int whole = -1;  // a member whose component holds every member, if one does
     };
     std::vector<Bucket> buckets;
-    std::unordered_map<std::uint64_t, std::vector<int>> index;  // hash -> buckets with that hash
+    // Buckets' integer coordinates, `dims` per bucket in one array, and a hash index over them with
+    // chains for collisions (a million boxes: vectors per bucket and per hash cost most of the time).
+    std::vector<std::int64_t> keys;
+    std::vector<int> chain;  // the next bucket with the same hash, or -1
+    std::unordered_map<std::uint64_t, int> index;  // hash -> first bucket with it
+    index.reserve(static_cast<std::size_t>(count));
+    const auto lookup = [&](const std::int64_t* key, std::uint64_t hash) {
+      const auto it = index.find(hash);
+      for (int b = it == index.end() ? -1 : it->second; b >= 0; b = chain[static_cast<std::size_t>(b)]) {
+        if (std::equal(key, key + dims, keys.data() + static_cast<std::ptrdiff_t>(b) * dims)) return b;
+      }
+      return -1;
+    };
     std::vector<std::int64_t> key(static_cast<std::size_t>(dims));
     for (int i = 0; i < count; ++i) {
       for (int k = 0; k < dims; ++k) {
         key[static_cast<std::size_t>(k)] =
             static_cast<std::int64_t>(std::floor((boxes[static_cast<std::size_t>(i)].lower(k) - origin(k)) / cell(k)));
       }
-      std::vector<int>& slots = index[bucket_hash(key.data(), dims)];
-      int found = -1;
-      for (const int b : slots) {
-        if (buckets[static_cast<std::size_t>(b)].key == key) found = b;
-      }
+      const std::uint64_t hash = bucket_hash(key.data(), dims);
+      int found = lookup(key.data(), hash);
       if (found < 0) {
         found = static_cast<int>(buckets.size());
-        buckets.push_back({key, {}, -1});
-        slots.push_back(found);
+        buckets.emplace_back();
+        keys.insert(keys.end(), key.begin(), key.end());
+        const auto [it, inserted] = index.emplace(hash, found);
+        chain.push_back(inserted ? -1 : it->second);
+        it->second = found;
       }
       buckets[static_cast<std::size_t>(found)].members.push_back(i);
     }
-    const auto join = [&](const std::vector<int>& a, const std::vector<int>& b, bool same) {
+    // `whole`: both buckets already lie in one component each, so the first touching pair joins
+    // them completely and the rest need not be compared.
+    const auto join = [&](const std::vector<int>& a, const std::vector<int>& b, bool same, bool whole) {
       for (std::size_t p = 0; p < a.size(); ++p) {
         for (std::size_t q = same ? p + 1 : 0; q < b.size(); ++q) {
           if (find(parent, a[p]) != find(parent, b[q]) &&
               touching(boxes[static_cast<std::size_t>(a[p])], boxes[static_cast<std::size_t>(b[q])], tolerance)) {
             unite(parent, a[p], b[q]);
+            if (whole) return;
           }
         }
       }
     };
     for (Bucket& bucket : buckets) {
-      join(bucket.members, bucket.members, true);
+      join(bucket.members, bucket.members, true, false);
       const int root = find(parent, bucket.members[0]);
       bool whole = true;
       for (const int i : bucket.members) whole = whole && find(parent, i) == root;
       if (whole) bucket.whole = bucket.members[0];
     }
-    int offsets = 1;
-    for (int k = 0; k < dims; ++k) offsets *= 3;
+    // Only offsets whose first non-zero digit is +1: each pair of neighbouring buckets is then
+    // visited from exactly one side.
+    std::vector<int> offsets;  // dims digits in -1, 0, 1 per neighbour
+    int codes = 1;
+    for (int k = 0; k < dims; ++k) codes *= 3;
+    for (int code = 0; code < codes; ++code) {
+      int rest = code, first = 0;
+      for (int k = 0; k < dims; ++k, rest /= 3) {
+        offsets.push_back(rest % 3 - 1);
+        if (first == 0) first = rest % 3 - 1;
+      }
+      if (first <= 0) offsets.resize(offsets.size() - static_cast<std::size_t>(dims));
+    }
     std::vector<std::int64_t> probe(static_cast<std::size_t>(dims));
-    for (const Bucket& bucket : buckets) {
-      // Only offsets whose first non-zero digit is +1: each pair of neighbouring buckets is then
-      // visited from exactly one side.
-      for (int code = 0; code < offsets; ++code) {
-        int rest = code, first = 0;
-        for (int k = 0; k < dims; ++k, rest /= 3) {
-          const int offset = rest % 3 - 1;
-          probe[static_cast<std::size_t>(k)] = bucket.key[static_cast<std::size_t>(k)] + offset;
-          if (first == 0) first = offset;
+    for (std::size_t b = 0; b < buckets.size(); ++b) {
+      const Bucket& bucket = buckets[b];
+      for (std::size_t o = 0; o < offsets.size(); o += static_cast<std::size_t>(dims)) {
+        for (int k = 0; k < dims; ++k) {
+          probe[static_cast<std::size_t>(k)] = keys[b * static_cast<std::size_t>(dims) + static_cast<std::size_t>(k)] +
+                                               offsets[o + static_cast<std::size_t>(k)];
         }
-        if (first <= 0) continue;
-        const auto it = index.find(bucket_hash(probe.data(), dims));
-        if (it == index.end()) continue;
-        for (const int b : it->second) {
-          const Bucket& other = buckets[static_cast<std::size_t>(b)];
-          if (other.key != probe) continue;
-          if (bucket.whole >= 0 && other.whole >= 0 && find(parent, bucket.whole) == find(parent, other.whole)) continue;
-          join(bucket.members, other.members, false);
-        }
+        const int found = lookup(probe.data(), bucket_hash(probe.data(), dims));
+        if (found < 0) continue;
+        const Bucket& other = buckets[static_cast<std::size_t>(found)];
+        const bool both_whole = bucket.whole >= 0 && other.whole >= 0;
+        if (both_whole && find(parent, bucket.whole) == find(parent, other.whole)) continue;
+        join(bucket.members, other.members, false, both_whole);
       }
     }
   } else {

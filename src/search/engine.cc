@@ -3,9 +3,13 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
+#include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <iterator>
+#include <cstdio>
+#include <cstdlib>
 #include <atomic>
 #include <limits>
 #include <mutex>
@@ -24,14 +28,35 @@ struct ThreadState {
   double smallest = std::numeric_limits<double>::infinity();
 };
 
-bool lexicographically_less(const Box& a, const Box& b) {
-  for (Eigen::Index k = 0; k < a.lower.size(); ++k) {
-    if (a.lower(k) != b.lower(k)) return a.lower(k) < b.lower(k);
+// Sorts boxes by their lower corners, then their upper ones, lexicographically: the order in
+// which results are reported, whatever the threads did. The coordinates are compared in one
+// contiguous array (a million boxes of a paved solution set took a third of a second to sort
+// through their own heap storage).
+void sort_boxes(std::vector<Box>& boxes) {
+  if (boxes.empty()) return;
+  const std::size_t dims = static_cast<std::size_t>(boxes[0].lower.size()), row = 2 * dims;
+  std::vector<double> flat(boxes.size() * row);
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    std::copy(boxes[i].lower.data(), boxes[i].lower.data() + dims, flat.data() + i * row);
+    std::copy(boxes[i].upper.data(), boxes[i].upper.data() + dims, flat.data() + i * row + dims);
   }
-  for (Eigen::Index k = 0; k < a.upper.size(); ++k) {
-    if (a.upper(k) != b.upper(k)) return a.upper(k) < b.upper(k);
+  std::vector<std::size_t> order(boxes.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  tbb::parallel_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const double* x = flat.data() + a * row;
+    const double* y = flat.data() + b * row;
+    for (std::size_t k = 0; k < row; ++k) {
+      if (x[k] != y[k]) return x[k] < y[k];
+    }
+    return false;
+  });
+  // Rebuilt in order from the array, so that neighbours in the order lie close in memory too.
+  const auto d = static_cast<Eigen::Index>(dims);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const double* x = flat.data() + order[k] * row;
+    boxes[k].lower = Eigen::Map<const Eigen::VectorXd>(x, d);
+    boxes[k].upper = Eigen::Map<const Eigen::VectorXd>(x + dims, d);
   }
-  return false;
 }
 
 class Engine {
@@ -213,11 +238,13 @@ class Engine {
     for (ThreadState& state : states_) {
       result.nodes += state.nodes;
       result.uncertified += state.uncertified;
-      result.leaves.insert(result.leaves.end(), state.leaves.begin(), state.leaves.end());
-      result.open.insert(result.open.end(), state.open.begin(), state.open.end());
+      result.leaves.insert(result.leaves.end(), std::make_move_iterator(state.leaves.begin()),
+                           std::make_move_iterator(state.leaves.end()));
+      result.open.insert(result.open.end(), std::make_move_iterator(state.open.begin()),
+                         std::make_move_iterator(state.open.end()));
     }
-    std::sort(result.leaves.begin(), result.leaves.end(), lexicographically_less);
-    std::sort(result.open.begin(), result.open.end(), lexicographically_less);
+    sort_boxes(result.leaves);
+    sort_boxes(result.open);
     result.max_open = max_open_.load();
     result.stopped = stop_.load();
     return result;
@@ -271,7 +298,7 @@ Exploration explore(const std::vector<Cell>& roots, const CellTestFactory& make_
       tbb::parallel_for(std::size_t{0}, roots.size(), [&](std::size_t k) { engine.depth_first(roots[k]); });
     }
   });
-  return engine.collect();
+  return arena.execute([&] { return engine.collect(); });
 }
 
 }  // namespace tdoa::search

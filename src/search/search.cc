@@ -120,7 +120,7 @@ Solution represent(const Instance& instance, const search::Side& side, const Box
 }
 
 // Clusters, largest first, each with a representative refined from its most central box.
-std::vector<Group> make_clusters(const Instance& instance, const search::Side& side, const std::vector<Box>& leaves,
+std::vector<Group> make_clusters(const Instance& instance, const search::Side& side, std::vector<Box> leaves,
                                  const SearchResult& result) {
   std::vector<Group> clusters;
   // Boxes closer than the width are one cluster: narrowing (and, at a coarse width, a box that
@@ -150,7 +150,8 @@ std::vector<Group> make_clusters(const Instance& instance, const search::Side& s
     cluster.representative.box = cluster.hull;
     cluster.representative.box_count = cluster.boxes;
     Group entry{std::move(cluster), {}};
-    for (const int index : group) entry.boxes.push_back(leaves[static_cast<std::size_t>(index)]);
+    entry.boxes.reserve(group.size());
+    for (const int index : group) entry.boxes.push_back(std::move(leaves[static_cast<std::size_t>(index)]));
     clusters.push_back(std::move(entry));
   }
   return clusters;
@@ -256,7 +257,7 @@ Resolution resolve_unverified(const Instance& instance, const search::Side& side
         continue;
       }
       done.finest = width;
-      slots[k] = make_clusters(instance, side, fine.leaves, *result);
+      slots[k] = make_clusters(instance, side, std::move(fine.leaves), *result);
       if (slots[k].empty()) ++done.excluded;
     }
     groups->clear();
@@ -310,7 +311,7 @@ SearchResult run_search(const Instance& original, const SearchOptions& options) 
   result.uncertified = exploration.uncertified;
   result.max_open = exploration.max_open;
   result.open = std::move(exploration.open);
-  std::vector<Group> groups = make_clusters(instance, *side, exploration.leaves, result);
+  std::vector<Group> groups = make_clusters(instance, *side, std::move(exploration.leaves), result);
   Resolution resolution;
   if (!exploration.stopped && options.strategy == SearchStrategy::kDefault && options.resolve) {
     resolution = resolve_unverified(instance, *side, options, started, &groups, &result);
