@@ -7,6 +7,7 @@
 #include "search/search_side.h"
 #include "test_support.h"
 
+#include <chrono>
 #include <tdoa/best_fit.h>
 #include <tdoa/configuration.h>
 #include <tdoa/verify.h>
@@ -1024,6 +1025,32 @@ TEST(BestFit, BracketsTheOptimumOfJitteredData) {
                             verified_explains(s.instance, cluster.representative.configuration, fit.eps_hi));
   }
   EXPECT_TRUE(verified);
+}
+
+// max_seconds bounds the whole bracketing, not each search: with a gap it cannot close (1e-9)
+// and searches enough for a minute or more of ever finer probes, a 1 s budget ends it within a
+// few seconds, with the bracket proven so far and the reason. (Applied per search, as before
+// 2026-12-18, up to 40 searches of up to 1 s each would run.)
+TEST(BestFit, TimeLimitBoundsTheWholeBracketing) {
+  SimulationOptions options;
+  options.signals = 20;
+  options.seed = 20001;
+  options.uniform_noise = 5e-4;
+  const Simulation s = simulate(options);
+  BestFitOptions fit_options;
+  fit_options.search.width = 1e-3;
+  fit_options.search.max_seconds = 1;
+  fit_options.relative_gap = 1e-9;
+  const auto started = std::chrono::steady_clock::now();
+  const BestFitResult fit = fit_eps(s.instance, fit_options);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_LT(seconds, 10.0);
+  EXPECT_FALSE(fit.closed);
+  EXPECT_LT(fit.searches, fit_options.max_searches);
+  EXPECT_GT(fit.eps_hi, 0) << fit.message;
+  EXPECT_TRUE(fit.message.find("stopped by a limit") != std::string::npos ||
+              fit.message.find("time limit") != std::string::npos)
+      << fit.message;
 }
 
 }  // namespace
