@@ -5,6 +5,7 @@
 #include "search/ring_test.h"
 #include "test_support.h"
 
+#include <tdoa/best_fit.h>
 #include <tdoa/configuration.h>
 #include <tdoa/search.h>
 #include <tdoa/simulate.h>
@@ -435,6 +436,28 @@ TEST(SenderSearch, ValidatesOptions) {
   options.side = SearchSide::kSenders;
   EXPECT_NE(options.validate(s.instance).find("at least 3 signals"), std::string::npos);
   EXPECT_THROW(search_senders(s.instance, options), std::invalid_argument);
+}
+
+// --eps auto calls the same search on either side: on jittered TOA data the sender side (5
+// dimensions against the receivers' 9) brackets the optimal eps between a proof and a verified
+// configuration, whose max residual is below the simulated truth's.
+TEST(SenderSearch, EpsAutoBracketsToaData) {
+  const Simulation s = unit_disc(6, 4, 3, true, 1e-4);
+  BestFitOptions options;
+  options.search.side = SearchSide::kSenders;
+  options.search.width = 1e-3;
+  options.max_searches = 6;
+  const BestFitResult fit = fit_eps(s.instance, options);
+  ASSERT_TRUE(fit.bracketed) << fit.message;
+  EXPECT_EQ(fit.at_hi.side, SearchSide::kSenders);
+  EXPECT_LT(fit.eps_lo, fit.eps_hi);
+  EXPECT_LT(fit.eps_hi, verify_configuration(s.instance, s.truth, 1).max_residual);
+  bool verified = false;
+  for (const SearchCluster& cluster : fit.at_hi.clusters) {
+    verified = verified || (cluster.representative.verified && cluster.representative.max_residual == fit.eps_hi &&
+                            verify_configuration(s.instance, cluster.representative.configuration, fit.eps_hi).pass);
+  }
+  EXPECT_TRUE(verified);
 }
 
 }  // namespace
