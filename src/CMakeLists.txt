@@ -30,6 +30,7 @@ add_library(tdoa
   search/search.cc
   search/search_report.cc
   search/time_shift.cc
+  search/receiver_order.cc
   search/best_fit.cc
   far_field/factorization.cc
   far_field/metric.cc

@@ -13,6 +13,7 @@ add_executable(tdoa_tests
   simulate_test.cc
   fuzz_parsers_test.cc
   search_test.cc
+  receiver_order_test.cc
   clusters_test.cc
   band_linear_test.cc
   sender_search_test.cc

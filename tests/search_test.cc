@@ -363,6 +363,11 @@ Eigen::VectorXd truth_coordinates(const Configuration& truth) {
   return search_coordinates(to_gauge_frame(truth).receivers);
 }
 
+// The truth in the coordinates of `result`'s boxes (the gauge of the receiver order it searched).
+Eigen::VectorXd truth_coordinates(const Instance& instance, const SearchResult& result, const Configuration& truth) {
+  return search_variables_of(instance, result, truth);
+}
+
 int env_int(const char* name, int fallback) {
   const char* value = std::getenv(name);
   return value ? std::atoi(value) : fallback;
@@ -389,7 +394,7 @@ TEST(ReceiverSearch, AlwaysEnclosesTheTruth) {
     search.max_seconds = env_int("TDOA_SOUNDNESS_SECONDS", 5);
     const SearchResult result = search_receivers(s.instance, search);
     finished += result.status != SearchStatus::kIncomplete ? 1 : 0;
-    EXPECT_TRUE(encloses(result, truth_coordinates(s.truth))) << "instance " << k << " seed " << options.seed;
+    EXPECT_TRUE(encloses(result, truth_coordinates(s.instance, result, s.truth))) << "instance " << k << " seed " << options.seed;
   }
   EXPECT_GE(finished, count / 2);  // most searches finish; the check must not be vacuous
 }
@@ -522,7 +527,7 @@ TEST(ReceiverSearch, NarrowingCertifiesFineWidthsInFewNodes) {
   search.keep_boxes = true;
   const SearchResult narrowed = search_receivers(s.instance, search);
   ASSERT_EQ(narrowed.status, SearchStatus::kUnique) << narrowed.brief_report();
-  EXPECT_TRUE(encloses(narrowed, truth_coordinates(s.truth)));
+  EXPECT_TRUE(encloses(narrowed, truth_coordinates(s.instance, narrowed, s.truth)));
   EXPECT_TRUE(narrowed.clusters[0].representative.verified);
   EXPECT_LE((narrowed.clusters[0].hull.upper - narrowed.clusters[0].hull.lower).maxCoeff(), 2e-7);
   search.narrow = false;
@@ -568,12 +573,14 @@ Simulation protocol_instance(int m, int run) {
   return simulate(options);
 }
 
-// At width 1e-3 this instance leaves four clusters beside the solution that no box of that width
-// excludes and whose representatives fail; searched again at finer widths they vanish.
+// At width 1e-3 this instance, in its own receiver order, leaves four clusters beside the solution
+// that no box of that width excludes and whose representatives fail; searched again at finer
+// widths they vanish.
 TEST(ReceiverSearch, UnverifiedClustersAreSearchedAgainAndExcluded) {
   const Simulation s = protocol_instance(5, 4);
   SearchOptions search = exact_search(1e-3);
   search.keep_boxes = true;
+  search.reorder = false;
   search.resolve = false;
   const SearchResult coarse = search_receivers(s.instance, search);
   ASSERT_EQ(coarse.status, SearchStatus::kAmbiguous) << coarse.brief_report();
@@ -585,7 +592,7 @@ TEST(ReceiverSearch, UnverifiedClustersAreSearchedAgainAndExcluded) {
   const SearchResult resolved = search_receivers(s.instance, search);
   ASSERT_EQ(resolved.status, SearchStatus::kUnique) << resolved.brief_report();
   EXPECT_TRUE(resolved.clusters[0].representative.verified);
-  EXPECT_TRUE(encloses(resolved, truth_coordinates(s.truth)));
+  EXPECT_TRUE(encloses(resolved, truth_coordinates(s.instance, resolved, s.truth)));
   EXPECT_GT(resolved.nodes, coarse.nodes);
   EXPECT_NE(resolved.message.find("excluded"), std::string::npos) << resolved.message;
   // The boxes are the cluster's, every one within the width asked for.
@@ -613,7 +620,7 @@ TEST(ReceiverSearch, VerifiedClustersAreKeptWhenSearchingAgain) {
     EXPECT_TRUE(cluster.representative.verified);
     EXPECT_TRUE(verify_configuration(s.instance, cluster.representative.configuration, r.eps).pass);
   }
-  EXPECT_TRUE(encloses(r, truth_coordinates(s.truth)));
+  EXPECT_TRUE(encloses(r, truth_coordinates(s.instance, r, s.truth)));
 }
 
 TEST(ReceiverSearch, IllConditionedReceiversStillEnclosed) {
@@ -634,7 +641,7 @@ TEST(ReceiverSearch, IllConditionedReceiversStillEnclosed) {
   search.keep_boxes = true;
   search.max_seconds = 5;
   const SearchResult result = search_receivers(s.instance, search);
-  EXPECT_TRUE(encloses(result, truth_coordinates(s.truth)));
+  EXPECT_TRUE(encloses(result, truth_coordinates(s.instance, result, s.truth)));
 }
 
 TEST(ReceiverSearch, UniqueAndVerifiedOnTheBundledExample) {
@@ -751,8 +758,8 @@ TEST(ReceiverSearch, SmearBisectionNeedsFewerNodes) {
   const SearchResult widest = search_receivers(s.instance, search);
   ASSERT_EQ(smear.status, SearchStatus::kUnique) << smear.brief_report();
   ASSERT_EQ(widest.status, SearchStatus::kUnique) << widest.brief_report();
-  EXPECT_TRUE(encloses(smear, truth_coordinates(s.truth)));
-  EXPECT_TRUE(encloses(widest, truth_coordinates(s.truth)));
+  EXPECT_TRUE(encloses(smear, truth_coordinates(s.instance, smear, s.truth)));
+  EXPECT_TRUE(encloses(widest, truth_coordinates(s.instance, widest, s.truth)));
   const Box& a = smear.clusters[0].hull;
   const Box& b = widest.clusters[0].hull;
   EXPECT_TRUE((a.lower.array() <= b.upper.array()).all() && (b.lower.array() <= a.upper.array()).all());
@@ -797,7 +804,7 @@ TEST(ReceiverSearch, AbsoluteClockReadingsGiveTheSameCluster) {
   ASSERT_EQ(near_zero.status, SearchStatus::kUnique);
   ASSERT_EQ(result.status, SearchStatus::kUnique);
   EXPECT_LE(result.nodes, near_zero.nodes * 11 / 10);
-  EXPECT_TRUE(encloses(result.boxes, truth_coordinates(truth)));
+  EXPECT_TRUE(encloses(result.boxes, truth_coordinates(clocked, result, truth)));
   EXPECT_LT((result.clusters[0].hull.lower - near_zero.clusters[0].hull.lower).cwiseAbs().maxCoeff(), 2e-3);
   EXPECT_LT((result.clusters[0].hull.upper - near_zero.clusters[0].hull.upper).cwiseAbs().maxCoeff(), 2e-3);
   const Solution& representative = result.clusters[0].representative;
@@ -926,8 +933,8 @@ TEST(ReceiverSearch, StoppedSearchOffersTheBestConfigurationSoFar) {
     ASSERT_EQ(file.solutions.size(), result.clusters.size() + 1);
     EXPECT_EQ(file.solutions.back().note, best.note);
     if (best.verified) {
-      const Eigen::VectorXd x = search_variables_of(s.instance, SearchSide::kReceivers, best.configuration);
-      EXPECT_LT((x - truth_coordinates(s.truth)).cwiseAbs().maxCoeff(), 1e-6) << share;
+      const Eigen::VectorXd x = search_variables_of(s.instance, result, best.configuration);
+      EXPECT_LT((x - truth_coordinates(s.instance, result, s.truth)).cwiseAbs().maxCoeff(), 1e-6) << share;
       found_truth = true;
     }
   }
@@ -954,7 +961,7 @@ TEST(ReceiverSearch, StoppedPaperStrategyReportsFewOpenCellsThatCoverTheTruth) {
     EXPECT_FALSE(result.open.empty());
     // Listing each stopped cell's 2^5 children instead would give more open boxes than nodes.
     EXPECT_LE(static_cast<std::int64_t>(result.open.size()), result.nodes) << limit;
-    EXPECT_TRUE(encloses(result, truth_coordinates(s.truth))) << limit;
+    EXPECT_TRUE(encloses(result, truth_coordinates(s.instance, result, s.truth))) << limit;
   }
 }
 

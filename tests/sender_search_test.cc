@@ -246,7 +246,7 @@ TEST(SenderSearch, TdoaThreeSignalsAlwaysEnclosesTheTruth) {
     const SearchResult result = search_senders(s.instance, options);
     EXPECT_EQ(result.side, SearchSide::kSenders);
     EXPECT_EQ(result.variables.size(), 5u);
-    EXPECT_TRUE(encloses(result, search_variables_of(s.instance, SearchSide::kSenders, s.truth)))
+    EXPECT_TRUE(encloses(result, search_variables_of(s.instance, result, s.truth)))
         << "n " << n << " seed " << 300 + k;
   }
 }
@@ -269,7 +269,7 @@ TEST(SenderSearch, AbsoluteClockReadingsMoveSearchedEmissionTimes) {
   const SearchResult result = search_senders(s.instance, options);
   ASSERT_EQ(result.variables.size(), 8u);  // 2m - 3, the anchor, and w1 (the anchor missed signal 1)
   ASSERT_EQ(result.variables.back(), "w1");
-  const Eigen::VectorXd truth = search_variables_of(s.instance, SearchSide::kSenders, s.truth);
+  const Eigen::VectorXd truth = search_variables_of(s.instance, result, s.truth);
   EXPECT_GT(truth(7), 999.0);
   EXPECT_TRUE(encloses(result, truth));
 }
@@ -286,7 +286,7 @@ TEST(SenderSearch, SixReceiversThreeSignalsListsEverySolution) {
     options.keep_boxes = true;
     const SearchResult result = search_senders(s.instance, options);
     ASSERT_NE(result.status, SearchStatus::kIncomplete) << "seed " << seed;
-    EXPECT_TRUE(encloses(result.boxes, search_variables_of(s.instance, SearchSide::kSenders, s.truth)));
+    EXPECT_TRUE(encloses(result.boxes, search_variables_of(s.instance, result, s.truth)));
     EXPECT_EQ(result.degrees_of_freedom, 0);
     ASSERT_GE(result.clusters.size(), 1u);
     EXPECT_EQ(result.status, result.clusters.size() > 1 ? SearchStatus::kAmbiguous : SearchStatus::kUnique);
@@ -311,7 +311,7 @@ TEST(SenderSearch, ToaAlwaysEnclosesTheTruth) {
     options.max_nodes = 400000;
     const SearchResult result = search_senders(s.instance, options);
     EXPECT_NE(result.status, SearchStatus::kIncomplete) << "n " << n << " m " << m;
-    EXPECT_TRUE(encloses(result, search_variables_of(s.instance, SearchSide::kSenders, s.truth)))
+    EXPECT_TRUE(encloses(result, search_variables_of(s.instance, result, s.truth)))
         << "n " << n << " m " << m;
     if (!jitter && result.status == SearchStatus::kUnique) {
       EXPECT_TRUE(result.clusters[0].representative.verified) << "n " << n << " m " << m;
@@ -319,7 +319,7 @@ TEST(SenderSearch, ToaAlwaysEnclosesTheTruth) {
     // The TOA receiver side (rings per source) on the same data, where it is cheap (2n - 3 <= 9).
     if (n > 6) continue;
     const SearchResult receivers = search_receivers(s.instance, options);
-    EXPECT_TRUE(encloses(receivers, search_variables_of(s.instance, SearchSide::kReceivers, s.truth)))
+    EXPECT_TRUE(encloses(receivers, search_variables_of(s.instance, receivers, s.truth)))
         << "n " << n << " m " << m;
   }
 }
@@ -327,7 +327,7 @@ TEST(SenderSearch, ToaAlwaysEnclosesTheTruth) {
 // Whether a configuration's receivers (receiver gauge) lie in a receiver-side cluster's hull,
 // widened by the width.
 bool in_receiver_cluster(const SearchResult& receivers, const Instance& instance, const Configuration& configuration) {
-  const Eigen::VectorXd x = search_variables_of(instance, SearchSide::kReceivers, configuration);
+  const Eigen::VectorXd x = search_variables_of(instance, receivers, configuration);
   for (const SearchCluster& cluster : receivers.clusters) {
     if (((cluster.hull.lower.array() - receivers.width) <= x.array()).all() &&
         (x.array() <= (cluster.hull.upper.array() + receivers.width)).all()) {
@@ -359,7 +359,7 @@ TEST(SenderSearch, BothSidesAgreeOnToa) {
             << "n " << n << " m " << m;
       }
       for (const SearchCluster& cluster : receivers.clusters) {
-        const Eigen::VectorXd x = search_variables_of(s.instance, SearchSide::kSenders, cluster.representative.configuration);
+        const Eigen::VectorXd x = search_variables_of(s.instance, senders, cluster.representative.configuration);
         bool inside = false;
         for (const SearchCluster& other : senders.clusters) {
           inside = inside || (((other.hull.lower.array() - senders.width) <= x.array()).all() &&

@@ -37,10 +37,6 @@ using tdoa::bench::median;
 using tdoa::SearchOptions;
 using tdoa::SearchResult;
 
-Eigen::VectorXd gauge_coordinates(const tdoa::Configuration& truth) {
-  return tdoa::search_coordinates(tdoa::to_gauge_frame(truth).receivers);
-}
-
 bool inside_any(const std::vector<Box>& boxes, const Eigen::VectorXd& x) {
   for (const Box& b : boxes) {
     if (((b.lower.array() - 1e-12) <= x.array()).all() && (x.array() <= (b.upper.array() + 1e-12)).all()) return true;
@@ -81,7 +77,6 @@ int run_protocol(const ProtocolArgs& a) {
         sim.seed = static_cast<std::uint64_t>(m) * 1000 + static_cast<std::uint64_t>(run);
         if (noise == "jitter") sim.uniform_noise = 5e-4;
         const tdoa::Simulation s = tdoa::simulate(sim);
-        const Eigen::VectorXd truth = gauge_coordinates(s.truth);
         std::map<std::string, double> seconds_of;
         for (const std::string& strategy : a.strategies) {
           SearchOptions options;
@@ -93,7 +88,9 @@ int run_protocol(const ProtocolArgs& a) {
           options.strategy = strategy == "paper" ? tdoa::SearchStrategy::kPaper : tdoa::SearchStrategy::kDefault;
           options.narrow = strategy != "bisect";  // "bisect": the default strategy without narrowing
           options.smear = strategy != "widest";   // "widest": the default strategy bisecting the widest coordinate
+          options.reorder = strategy != "keep-order";  // "keep-order": the gauge on receivers 1, 2, 3
           const SearchResult r = tdoa::search_receivers(s.instance, options);
+          const Eigen::VectorXd truth = tdoa::search_variables_of(s.instance, r, s.truth);
           const bool enclosed = inside_any(r.boxes, truth) || inside_any(r.open, truth);
           int verified = 0;
           for (const auto& c : r.clusters) verified += c.representative.verified ? 1 : 0;
@@ -249,7 +246,7 @@ int main(int argc, char** argv) {
   protocol->add_option("--runs", p.runs, "Instances per m")->capture_default_str();
   protocol->add_option("--m", p.signals, "Numbers of signals")->delimiter(',');
   protocol->add_option("--noise", p.noises, "exact and/or jitter")->delimiter(',');
-  protocol->add_option("--strategies", p.strategies, "default, bisect (default without narrowing), widest (default bisecting the widest coordinate) and/or paper")
+  protocol->add_option("--strategies", p.strategies, "default, bisect (default without narrowing), widest (default bisecting the widest coordinate), keep-order (default with the gauge on receivers 1, 2, 3) and/or paper")
       ->delimiter(',')
       ->check(CLI::IsMember({"default", "bisect", "widest", "paper"}));
   protocol->add_option("--max-seconds", p.max_seconds, "Limit per search")->capture_default_str();

@@ -60,7 +60,7 @@ int run_sides(const SidesArgs& a) {
     options.keep_boxes = true;
     options.side = side;
     SearchResult result = certified_search(s.instance, options);
-    const bool enclosed = inside(result, search_variables_of(s.instance, side, s.truth));
+    const bool enclosed = inside(result, search_variables_of(s.instance, result, s.truth));
     std::fprintf(stderr, "%-6s %-4s %-9s n=%-2d m=%-2d seed=%-3llu %-10s %9lld nodes %8.3f s%s\n", part.c_str(),
                  toa ? "toa" : "tdoa", to_string(side), n, m, static_cast<unsigned long long>(seed),
                  to_string(result.status), static_cast<long long>(result.nodes), result.seconds,

@@ -34,6 +34,7 @@ struct SolveArguments {
   bool no_narrow = false;
   bool no_smear = false;
   bool no_resolve = false;
+  bool keep_order = false;
   std::string side = "auto";
   bool toa = false;
   std::string out;
@@ -80,7 +81,9 @@ void print_searched(const SearchResult& result, const std::string& label, const 
 
 void print_summary(const Instance& instance, const SearchResult& result) {
   std::cout << result.brief_report();
-  const bool senders = result.side == SearchSide::kSenders;
+  // Receiver ranges fit the table only when the boxes are in the table's gauge (receiver 1 at the
+  // origin); otherwise the searched coordinates are listed under their own names.
+  const bool own_gauge = result.side == SearchSide::kReceivers && !result.reordered();
   for (std::size_t k = 0; k < result.clusters.size(); ++k) {
     const SearchCluster& cluster = result.clusters[k];
     const Solution& s = cluster.representative;
@@ -93,8 +96,8 @@ void print_summary(const Instance& instance, const SearchResult& result) {
     }
     // Ranges are those of the searched side, in its own gauge; the representative is in the
     // receivers' gauge either way.
-    print_receivers(instance, s, senders ? nullptr : &cluster.hull);
-    if (senders) print_searched(result, "searched", cluster.hull);
+    print_receivers(instance, s, own_gauge ? &cluster.hull : nullptr);
+    if (!own_gauge) print_searched(result, "searched", cluster.hull);
   }
   if (const std::optional<Solution>& best = result.best_so_far) {
     std::cout << "best so far (not a cluster; from an open cell of the stopped search): "
@@ -132,6 +135,9 @@ Run add_solve_command(CLI::App& app) {
   command->add_flag("--no-resolve", a->no_resolve,
                    "Default strategy: report clusters whose representative fails as the search at --width "
                    "leaves them, without searching their boxes again at finer widths");
+  command->add_flag("--keep-order", a->keep_order,
+                   "Default strategy: fix the gauge of the searched boxes on receivers 1, 2, 3 as given, not "
+                   "on the order chosen for speed (a receiver of the closest pair at the origin)");
   command->add_flag("--toa", a->toa, "Known emission times: the times are times of flight (as '# mode: toa')");
   command->add_option("-o,--out", a->out, "Write the result (JSON) here");
   command->add_flag("--boxes", a->boxes, "Include every solution box in the result file");
@@ -161,6 +167,7 @@ Run add_solve_command(CLI::App& app) {
     options.narrow = !a->no_narrow;
     options.smear = !a->no_smear;
     options.resolve = !a->no_resolve;
+    options.reorder = !a->keep_order;
     options.max_seconds = a->max_seconds;
     // The last probes below the optimal eps grow costly without end, so eps auto has a default
     // budget for the whole bracketing (said in the output).

@@ -68,6 +68,10 @@ struct SearchOptions {
   // and 64 times finer widths (within a quarter of the search's nodes), so that clusters only a
   // coarse width left standing are excluded. Off: clusters as the search at `width` leaves them.
   bool resolve = true;
+  // Default strategy, TDOA receiver side: fix the gauge on the receivers choose_receiver_order
+  // picks (a receiver of the closest pair at the origin) rather than on receivers 1, 2, 3. Off:
+  // the instance's order, as the paper's strategy always uses.
+  bool reorder = true;
   double max_seconds = std::numeric_limits<double>::infinity();
   std::int64_t max_nodes = 0;            // 0: no limit
   std::int64_t max_memory = 4LL << 30;   // bytes for boxes kept (solutions and open cells)
@@ -93,6 +97,11 @@ struct SearchResult {
   SearchSide side = SearchSide::kReceivers;  // the side that was searched
   std::string side_reason;                   // why, when it was chosen automatically
   std::vector<std::string> variables;        // names of the box coordinates, in order
+  // The gauge the boxes are in: receiver_order[0] (0-based) at the origin, [1] on the positive
+  // x-axis, [2] above it; 0, 1, 2, ... unless the search reordered (SearchOptions::reorder).
+  // Configurations are always reported in the instance's own gauge (receiver 1 at the origin).
+  std::vector<int> receiver_order;
+  bool reordered() const;  // receiver_order is not 0, 1, 2, ...
   double eps = 0, extent = 0, width = 0;     // what the search used
   bool extent_defaulted = false;
   int degrees_of_freedom = 0;                // unknowns - heard entries (> 0: under-determined)
@@ -114,12 +123,15 @@ struct SearchResult {
 };
 
 // The search variables (x2, x3, y3, x4, y4, ...) of planar receivers given in the gauge frame
-// (see to_gauge_frame): the coordinates result boxes are written in.
+// (see to_gauge_frame): the coordinates of result boxes searched in the instance's receiver order
+// (search_variables_of covers any order).
 Eigen::VectorXd search_coordinates(const Eigen::MatrixXd& receivers);
 
-// The coordinates a search of `side` (not kAuto) uses for a configuration given in any frame, in
-// the order of SearchResult::variables: to check whether a known configuration lies in a box.
-Eigen::VectorXd search_variables_of(const Instance& instance, SearchSide side, const Configuration& configuration);
+// The coordinates `result`'s boxes are in (its side and receiver order) of a configuration given
+// in any frame, in the order of SearchResult::variables: to check whether a known configuration
+// lies in a box.
+Eigen::VectorXd search_variables_of(const Instance& instance, const SearchResult& result,
+                                    const Configuration& configuration);
 
 // Which side auto picks: the one with fewer search dimensions (receivers 2n - 3; senders 2m - 3,
 // plus m emission times for TDOA); on a tie the side whose per-point tests see more entries per

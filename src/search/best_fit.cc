@@ -41,7 +41,7 @@ void tighten_representatives(const Instance& instance, SearchResult* result) {
     Configuration tight = representative.configuration;
     refine_max_residual(instance, &tight);
     tight = to_gauge_frame(tight);
-    if (!search::refined_inside(search_variables_of(instance, result->side, tight), tight, cluster.hull,
+    if (!search::refined_inside(search_variables_of(instance, *result, tight), tight, cluster.hull,
                                 result->extent, result->width)) {
       continue;
     }

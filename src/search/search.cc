@@ -3,6 +3,7 @@
 // each, and decides the status.
 #include "search/clusters.h"
 #include "search/engine.h"
+#include "search/receiver_order.h"
 #include "search/refined_inside.h"
 #include "search/search_side.h"
 #include "search/time_shift.h"
@@ -68,11 +69,24 @@ double default_extent(const Instance& instance) {
 }
 
 // The side that searches `side` (not kAuto): TDOA receivers by bands, everything else by rings.
+// `band.anchor` must be where instance receiver 1 was searched (receiver_order).
 std::unique_ptr<search::Side> make_side(const Instance& instance, SearchSide side, double eps, double extent,
                                         const search::BandSideOptions& band = {}) {
   if (side == SearchSide::kSenders) return search::make_ring_sender_side(instance, eps, extent);
   if (instance.mode == Mode::kToa) return search::make_ring_receiver_side(instance, eps, extent);
   return search::make_band_receiver_side(instance, eps, extent, band);
+}
+
+// Where the instance's receiver 1 was searched.
+int anchor_of(const std::vector<int>& order) {
+  return static_cast<int>(std::find(order.begin(), order.end(), 0) - order.begin());
+}
+
+// Whether the search reorders the receivers (receiver_order.h): the default strategy's TDOA
+// receiver side, unless told not to.
+bool reorders(const Instance& instance, SearchSide side, const SearchOptions& options) {
+  return options.reorder && options.strategy == SearchStrategy::kDefault && side == SearchSide::kReceivers &&
+         instance.mode == Mode::kTdoa;
 }
 
 // A cluster with its solution boxes.
@@ -91,8 +105,9 @@ constexpr double kMinimaxReach = 2;
 // inside it lies close by.
 Solution represent(const Instance& instance, const search::Side& side, const Box& box, const Box& region,
                    const SearchResult& result) {
+  const int anchor = anchor_of(result.receiver_order);
   const auto within = [&](const Configuration& c) {
-    return search::refined_inside(side.coordinates(c), c, region, result.extent, result.width);
+    return search::refined_inside(side.coordinates(c), c, region, result.extent, result.width, anchor);
   };
   const Configuration start = to_gauge_frame(side.start(box));
   Configuration refined = start;
@@ -271,21 +286,29 @@ Resolution resolve_unverified(const Instance& instance, const search::Side& side
   return done;
 }
 
-SearchResult run_search(const Instance& original, const SearchOptions& options) {
-  if (const std::string error = options.validate(original); !error.empty()) {
+SearchResult run_search(const Instance& given, const SearchOptions& options) {
+  if (const std::string error = options.validate(given); !error.empty()) {
     throw std::invalid_argument("search: " + error);
   }
   const Clock::time_point started = Clock::now();
-  // The search sees each signal's times relative to its first arrival (time_shift.h).
-  const search::TimeShift shift = search::shift_arrival_times(original);
-  const Instance& instance = shift.instance;
   SearchResult result;
   result.side = options.side;
   if (result.side == SearchSide::kAuto) {
-    const SideChoice choice = choose_side(instance);
+    const SideChoice choice = choose_side(given);
     result.side = choice.side;
     result.side_reason = choice.reason;
   }
+  // The search sees the receivers in the order it fixes the gauge on (receiver_order.h), and each
+  // signal's times relative to its first arrival (time_shift.h).
+  std::vector<int> order(static_cast<std::size_t>(given.num_receivers()));
+  std::iota(order.begin(), order.end(), 0);
+  if (reorders(given, result.side, options)) order = search::choose_receiver_order(given);
+  result.receiver_order = order;
+  const bool reordered = result.reordered();
+  const Instance ordered = reordered ? search::with_receivers_in_order(given, order) : Instance{};
+  const Instance& original = reordered ? ordered : given;
+  const search::TimeShift shift = search::shift_arrival_times(original);
+  const Instance& instance = shift.instance;
   result.eps = options.eps ? *options.eps : *instance.eps;
   const double c = instance.speed_per_time_unit();
   if (options.extent) {
@@ -301,9 +324,10 @@ SearchResult run_search(const Instance& original, const SearchOptions& options) 
   result.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 
   const bool by_default = options.strategy == SearchStrategy::kDefault;
-  const std::unique_ptr<search::Side> side = make_side(instance, result.side, result.eps, result.extent,
-                                                       {by_default && options.narrow, by_default && options.smear});
-  result.variables = side->variables();
+  const std::unique_ptr<search::Side> side =
+      make_side(instance, result.side, result.eps, result.extent,
+                {by_default && options.narrow, by_default && options.smear, anchor_of(order)});
+  result.variables = reordered ? search::ordered_variable_names(order) : side->variables();
 
   search::Exploration exploration = search::explore(
       side->root(), [&side] { return side->make_test(); }, options, result.width, result.threads, started);
@@ -351,6 +375,7 @@ SearchResult run_search(const Instance& original, const SearchOptions& options) 
     }
   }
   search::unshift_result(original, shift, side->emission_coordinates(), &result);
+  search::restore_receiver_order(given, &result);
   int unverified = 0;
   for (const SearchCluster& cluster : result.clusters) unverified += cluster.representative.verified ? 0 : 1;
   if (result.best_so_far) {
@@ -397,8 +422,14 @@ Eigen::VectorXd search_coordinates(const Eigen::MatrixXd& receivers) {
   return x;
 }
 
-Eigen::VectorXd search_variables_of(const Instance& instance, SearchSide side, const Configuration& configuration) {
-  return make_side(instance, side, 0, 1)->coordinates(configuration);  // coordinates need no eps or extent
+Eigen::VectorXd search_variables_of(const Instance& instance, const SearchResult& result,
+                                    const Configuration& configuration) {
+  const std::vector<int>& order = result.receiver_order;
+  if (!result.reordered()) {
+    return make_side(instance, result.side, 0, 1)->coordinates(configuration);  // coordinates need no eps or extent
+  }
+  return make_side(search::with_receivers_in_order(instance, order), result.side, 0, 1)
+      ->coordinates(search::receivers_in_order(configuration, order));
 }
 
 const char* to_string(SearchStatus status) {

@@ -14,10 +14,23 @@ std::string figure(double value) {
 
 }  // namespace
 
+bool SearchResult::reordered() const {
+  for (std::size_t k = 0; k < receiver_order.size(); ++k) {
+    if (receiver_order[k] != static_cast<int>(k)) return true;
+  }
+  return false;
+}
+
 std::string SearchResult::brief_report() const {
   std::string report = std::string(to_string(status)) + ": " + message + "\n";
   report += "  side " + std::string(to_string(side)) + " (" + std::to_string(variables.size()) + " dimensions)";
   report += side_reason.empty() ? "\n" : ", chosen: " + side_reason + "\n";
+  if (reordered() && receiver_order.size() >= 3) {
+    const auto label = [this](std::size_t k) { return std::to_string(receiver_order[k] + 1); };
+    report += "  boxes in the gauge of receiver " + label(0) + " at the origin, " + label(1) + " on the x-axis, " +
+              label(2) + " above it (chosen for speed; --keep-order: 1, 2, 3); configurations with receiver 1 "
+              "at the origin\n";
+  }
   report += "  " + std::to_string(clusters.size()) + " cluster(s), " + std::to_string(nodes) + " nodes in " +
             figure(seconds) + " s on " + std::to_string(threads) + " thread(s)\n";
   report += "  eps " + figure(eps) + ", extent " + figure(extent) +

@@ -1,0 +1,148 @@
+// The receiver order the default strategy fixes its gauge on (search/receiver_order.h): which
+// receiver goes first, that instances and configurations move consistently, and that a search in
+// another order encloses the same solutions, keeps the extent of receiver 1 and reports
+// configurations in the instance's own gauge.
+#include "search/band_test.h"
+#include "search/receiver_order.h"
+#include "test_support.h"
+
+#include <tdoa/search.h>
+#include <tdoa/simulate.h>
+#include <tdoa/verify.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace tdoa {
+namespace {
+
+using testing::encloses;
+
+// The unit-disc setup with receiver `near` moved to `offset` from receiver `to` (0-based), exact
+// times recomputed.
+Simulation with_close_pair(int near, int to, Eigen::Vector2d offset, std::uint64_t seed, int signals) {
+  SimulationOptions options;
+  options.signals = signals;
+  options.seed = seed;
+  Simulation s = simulate(options);
+  s.truth.receivers.col(near) = s.truth.receivers.col(to) + offset;
+  for (int j = 0; j < s.instance.num_signals(); ++j) {
+    for (int i = 0; i < s.instance.num_receivers(); ++i) {
+      s.instance.times(i, j) = s.truth.emission_times(j) + (s.truth.receivers.col(i) - s.truth.sources.col(j)).norm();
+    }
+  }
+  return s;
+}
+
+TEST(ReceiverOrder, PutsAReceiverOfTheClosestPairFirst) {
+  for (const auto& [near, to] : std::vector<std::pair<int, int>>{{3, 1}, {2, 1}, {3, 2}, {1, 0}}) {
+    const Simulation s = with_close_pair(near, to, {0.02, -0.01}, 7, 20);
+    const std::vector<int> order = search::choose_receiver_order(s.instance);
+    ASSERT_EQ(order.size(), 4u);
+    EXPECT_TRUE(order[0] == near || order[0] == to) << near << " near " << to;
+    // The others keep their order.
+    EXPECT_TRUE(std::is_sorted(order.begin() + 1, order.end())) << near << " near " << to;
+    std::vector<int> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_EQ(sorted, (std::vector<int>{0, 1, 2, 3}));
+  }
+}
+
+TEST(ReceiverOrder, MovesInstancesAndConfigurationsAlike) {
+  const Simulation s = with_close_pair(3, 1, {0.02, -0.01}, 7, 10);
+  const std::vector<int> order = {3, 0, 2, 1};
+  const Instance ordered = search::with_receivers_in_order(s.instance, order);
+  const Configuration moved = search::receivers_in_order(s.truth, order);
+  EXPECT_EQ(ordered.receivers[0], s.instance.receivers[3]);
+  EXPECT_EQ(moved.receivers.col(0), s.truth.receivers.col(3));
+  // Only columns moved: the residuals are the same to the bit.
+  EXPECT_EQ(verify_configuration(ordered, moved, 1e-9).max_residual,
+            verify_configuration(s.instance, s.truth, 1e-9).max_residual);
+  EXPECT_EQ(search::receivers_in_order(moved, order, /*back=*/true).receivers, s.truth.receivers);
+  EXPECT_EQ(search::ordered_variable_names(order), (std::vector<std::string>{"x1", "x3", "y3", "x2", "y2"}));
+}
+
+// Receiver 4 within 0.06 of receiver 2 (an ill-conditioned instance): the default searches with
+// one of them at the origin, encloses the truth in that gauge, proves it unique as the search in
+// the given order does, in fewer nodes, and reports it (verified, the truth) with receiver 1 at
+// the origin.
+TEST(ReceiverSearch, ReorderedSearchFindsTheSameSolutionInTheInstancesGauge) {
+  const Simulation s = with_close_pair(3, 1, {0.05, -0.03}, 5, 20);
+  SearchOptions options;
+  options.eps = 1e-9;
+  options.width = 2e-3;
+  options.keep_boxes = true;
+  const SearchResult reordered = search_receivers(s.instance, options);
+  options.reorder = false;
+  const SearchResult kept = search_receivers(s.instance, options);
+  ASSERT_TRUE(reordered.reordered());
+  EXPECT_FALSE(kept.reordered());
+  EXPECT_TRUE(reordered.receiver_order[0] == 1 || reordered.receiver_order[0] == 3);
+  EXPECT_EQ(reordered.variables, search::ordered_variable_names(reordered.receiver_order));
+  EXPECT_NE(reordered.brief_report().find("gauge of receiver"), std::string::npos);
+  ASSERT_EQ(reordered.status, SearchStatus::kUnique) << reordered.brief_report();
+  ASSERT_EQ(kept.status, SearchStatus::kUnique) << kept.brief_report();
+  EXPECT_TRUE(encloses(reordered, search_variables_of(s.instance, reordered, s.truth)));
+  EXPECT_TRUE(encloses(kept, search_variables_of(s.instance, kept, s.truth)));
+  EXPECT_LT(reordered.nodes, kept.nodes);
+  const Solution& a = reordered.clusters[0].representative;
+  EXPECT_TRUE(a.verified);
+  EXPECT_TRUE(verify_configuration(s.instance, a.configuration, 1e-9).pass);
+  // The instance's gauge: receiver 1 at the origin, receiver 2 on the x-axis.
+  EXPECT_EQ(a.configuration.receivers(0, 0), 0.0);
+  EXPECT_EQ(a.configuration.receivers(1, 0), 0.0);
+  EXPECT_NEAR(a.configuration.receivers(1, 1), 0.0, 1e-15);
+  EXPECT_LT((a.configuration.receivers - to_gauge_frame(s.truth).receivers).cwiseAbs().maxCoeff(), 1e-6);
+  // The representative lies in its cluster's hull, in the searched gauge.
+  const Eigen::VectorXd x = search_variables_of(s.instance, reordered, a.configuration);
+  EXPECT_TRUE(encloses({reordered.clusters[0].hull}, x));
+}
+
+// The extent is about receiver 1 whichever receiver the search puts at the origin: with receiver
+// 1 far from the close pair, an extent just beyond the configuration's reach encloses the truth,
+// and one that leaves a receiver out is proven infeasible in either order.
+TEST(ReceiverSearch, ReorderedSearchKeepsTheExtentOfReceiver1) {
+  const Simulation s = with_close_pair(3, 2, {0.015, 0.01}, 11, 20);
+  ASSERT_NE(search::choose_receiver_order(s.instance)[0], 0);
+  double reach = 0, receivers_reach = 0;
+  for (int i = 1; i < 4; ++i) receivers_reach = std::max(receivers_reach, (s.truth.receivers.col(i) - s.truth.receivers.col(0)).norm());
+  reach = receivers_reach;
+  for (int j = 0; j < s.truth.num_sources(); ++j) reach = std::max(reach, (s.truth.sources.col(j) - s.truth.receivers.col(0)).norm());
+  SearchOptions options;
+  options.eps = 1e-9;
+  options.width = 2e-3;
+  options.keep_boxes = true;
+  options.extent = 1.01 * reach;
+  const SearchResult wide = search_receivers(s.instance, options);
+  ASSERT_TRUE(wide.reordered());
+  EXPECT_EQ(wide.status, SearchStatus::kUnique) << wide.brief_report();
+  EXPECT_TRUE(encloses(wide, search_variables_of(s.instance, wide, s.truth)));
+  options.extent = 0.9 * receivers_reach;
+  for (const bool reorder : {true, false}) {
+    options.reorder = reorder;
+    const SearchResult tight = search_receivers(s.instance, options);
+    EXPECT_EQ(tight.reordered(), reorder);
+    EXPECT_EQ(tight.status, SearchStatus::kInfeasible) << tight.brief_report();
+  }
+}
+
+// Two receiver boxes are certainly apart only when every pair of points is: boxes that touch,
+// overlap, or come within the rounding of the extent are kept.
+TEST(BandTest, ApartOnlyWhenCertain) {
+  auto box = [](double x_lo, double x_hi, double y_lo, double y_hi) {
+    search::ReceiverBox b;
+    b.x_lo = x_lo, b.x_hi = x_hi, b.y_lo = y_lo, b.y_hi = y_hi;
+    return b;
+  };
+  EXPECT_FALSE(search::certainly_apart(box(0, 1, 0, 1), box(0.5, 3, 0.5, 3), 0.1));  // overlap
+  EXPECT_FALSE(search::certainly_apart(box(0, 1, 0, 1), box(2, 3, 0, 1), 1));        // exactly the extent apart
+  EXPECT_FALSE(search::certainly_apart(box(2, 3, 0, 1), box(0, 1, 0, 1), 1));        // either way round
+  EXPECT_FALSE(search::certainly_apart(box(0, 0.75, 0, 1), box(1.5, 2, 2, 3), 1.25));  // corners 1.25 apart
+  EXPECT_TRUE(search::certainly_apart(box(0, 1, 0, 1), box(2 + 1e-12, 3, 0, 1), 1));
+  EXPECT_TRUE(search::certainly_apart(box(0, 0.75, 0, 1), box(1.5 + 1e-12, 2, 2, 3), 1.25));
+  EXPECT_TRUE(search::certainly_apart(box(-3, -2, -3, -2), box(2, 3, 2, 3), 5.6));  // sqrt(32) = 5.657
+  EXPECT_FALSE(search::certainly_apart(box(-3, -2, -3, -2), box(2, 3, 2, 3), 5.66));
+}
+
+}  // namespace
+}  // namespace tdoa
