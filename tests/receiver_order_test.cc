@@ -1,8 +1,7 @@
 // The receiver order the default strategy fixes its gauge on (search/receiver_order.h): which
-// receiver goes first, that instances and configurations move consistently, and that a search in
-// another order encloses the same solutions, keeps the extent of receiver 1 and reports
-// configurations in the instance's own gauge.
-#include "search/band_test.h"
+// receiver goes first, that instances and configurations move consistently, that a search in
+// another order encloses the same solutions and reports configurations in the instance's own
+// gauge, and that a given extent (about receiver 1) keeps the instance's order.
 #include "search/receiver_order.h"
 #include "test_support.h"
 
@@ -19,12 +18,13 @@ namespace {
 using testing::encloses;
 
 // The unit-disc setup with receiver `near` moved to `offset` from receiver `to` (0-based), exact
-// times recomputed.
+// times recomputed, and without the setup's extent: the search's default extent lets it reorder.
 Simulation with_close_pair(int near, int to, Eigen::Vector2d offset, std::uint64_t seed, int signals) {
   SimulationOptions options;
   options.signals = signals;
   options.seed = seed;
   Simulation s = simulate(options);
+  s.instance.extent.reset();
   s.truth.receivers.col(near) = s.truth.receivers.col(to) + offset;
   for (int j = 0; j < s.instance.num_signals(); ++j) {
     for (int i = 0; i < s.instance.num_receivers(); ++i) {
@@ -63,15 +63,16 @@ TEST(ReceiverOrder, MovesInstancesAndConfigurationsAlike) {
 }
 
 // Receiver 4 within 0.06 of receiver 2 (an ill-conditioned instance): the default searches with
-// one of them at the origin, encloses the truth in that gauge, proves it unique as the search in
-// the given order does, in fewer nodes, and reports it (verified, the truth) with receiver 1 at
-// the origin.
+// one of them at the origin, encloses the truth in that gauge, proves it unique in 0.1 M nodes,
+// where the search in the given order is still open after 0.4 M, and reports it (verified, the
+// truth) with receiver 1 at the origin.
 TEST(ReceiverSearch, ReorderedSearchFindsTheSameSolutionInTheInstancesGauge) {
-  const Simulation s = with_close_pair(3, 1, {0.05, -0.03}, 5, 20);
+  const Simulation s = with_close_pair(3, 1, {0.05, -0.03}, 7, 20);
   SearchOptions options;
   options.eps = 1e-9;
   options.width = 2e-3;
   options.keep_boxes = true;
+  options.max_nodes = 400000;
   const SearchResult reordered = search_receivers(s.instance, options);
   options.reorder = false;
   const SearchResult kept = search_receivers(s.instance, options);
@@ -81,9 +82,9 @@ TEST(ReceiverSearch, ReorderedSearchFindsTheSameSolutionInTheInstancesGauge) {
   EXPECT_EQ(reordered.variables, search::ordered_variable_names(reordered.receiver_order));
   EXPECT_NE(reordered.brief_report().find("gauge of receiver"), std::string::npos);
   ASSERT_EQ(reordered.status, SearchStatus::kUnique) << reordered.brief_report();
-  ASSERT_EQ(kept.status, SearchStatus::kUnique) << kept.brief_report();
+  EXPECT_EQ(kept.status, SearchStatus::kIncomplete) << kept.brief_report();
   EXPECT_TRUE(encloses(reordered, search_variables_of(s.instance, reordered, s.truth)));
-  EXPECT_TRUE(encloses(kept, search_variables_of(s.instance, kept, s.truth)));
+  EXPECT_TRUE(encloses(kept, search_variables_of(s.instance, kept, s.truth)));  // boxes or open cells
   EXPECT_LT(reordered.nodes, kept.nodes);
   const Solution& a = reordered.clusters[0].representative;
   EXPECT_TRUE(a.verified);
@@ -98,50 +99,29 @@ TEST(ReceiverSearch, ReorderedSearchFindsTheSameSolutionInTheInstancesGauge) {
   EXPECT_TRUE(encloses({reordered.clusters[0].hull}, x));
 }
 
-// The extent is about receiver 1 whichever receiver the search puts at the origin: with receiver
-// 1 far from the close pair, an extent just beyond the configuration's reach encloses the truth,
-// and one that leaves a receiver out is proven infeasible in either order.
-TEST(ReceiverSearch, ReorderedSearchKeepsTheExtentOfReceiver1) {
-  const Simulation s = with_close_pair(3, 2, {0.015, 0.01}, 11, 20);
+// An extent the instance or the options give bounds distances from receiver 1, so the search
+// keeps the instance's order; the default extent is measured from the receiver at the origin, and
+// the report says so.
+TEST(ReceiverSearch, AGivenExtentKeepsTheInstancesOrder) {
+  Simulation s = with_close_pair(3, 1, {0.05, -0.03}, 5, 20);
   ASSERT_NE(search::choose_receiver_order(s.instance)[0], 0);
-  double reach = 0, receivers_reach = 0;
-  for (int i = 1; i < 4; ++i) receivers_reach = std::max(receivers_reach, (s.truth.receivers.col(i) - s.truth.receivers.col(0)).norm());
-  reach = receivers_reach;
-  for (int j = 0; j < s.truth.num_sources(); ++j) reach = std::max(reach, (s.truth.sources.col(j) - s.truth.receivers.col(0)).norm());
   SearchOptions options;
   options.eps = 1e-9;
   options.width = 2e-3;
-  options.keep_boxes = true;
-  options.extent = 1.01 * reach;
-  const SearchResult wide = search_receivers(s.instance, options);
-  ASSERT_TRUE(wide.reordered());
-  EXPECT_EQ(wide.status, SearchStatus::kUnique) << wide.brief_report();
-  EXPECT_TRUE(encloses(wide, search_variables_of(s.instance, wide, s.truth)));
-  options.extent = 0.9 * receivers_reach;
-  for (const bool reorder : {true, false}) {
-    options.reorder = reorder;
-    const SearchResult tight = search_receivers(s.instance, options);
-    EXPECT_EQ(tight.reordered(), reorder);
-    EXPECT_EQ(tight.status, SearchStatus::kInfeasible) << tight.brief_report();
-  }
-}
-
-// Two receiver boxes are certainly apart only when every pair of points is: boxes that touch,
-// overlap, or come within the rounding of the extent are kept.
-TEST(BandTest, ApartOnlyWhenCertain) {
-  auto box = [](double x_lo, double x_hi, double y_lo, double y_hi) {
-    search::ReceiverBox b;
-    b.x_lo = x_lo, b.x_hi = x_hi, b.y_lo = y_lo, b.y_hi = y_hi;
-    return b;
-  };
-  EXPECT_FALSE(search::certainly_apart(box(0, 1, 0, 1), box(0.5, 3, 0.5, 3), 0.1));  // overlap
-  EXPECT_FALSE(search::certainly_apart(box(0, 1, 0, 1), box(2, 3, 0, 1), 1));        // exactly the extent apart
-  EXPECT_FALSE(search::certainly_apart(box(2, 3, 0, 1), box(0, 1, 0, 1), 1));        // either way round
-  EXPECT_FALSE(search::certainly_apart(box(0, 0.75, 0, 1), box(1.5, 2, 2, 3), 1.25));  // corners 1.25 apart
-  EXPECT_TRUE(search::certainly_apart(box(0, 1, 0, 1), box(2 + 1e-12, 3, 0, 1), 1));
-  EXPECT_TRUE(search::certainly_apart(box(0, 0.75, 0, 1), box(1.5 + 1e-12, 2, 2, 3), 1.25));
-  EXPECT_TRUE(search::certainly_apart(box(-3, -2, -3, -2), box(2, 3, 2, 3), 5.6));  // sqrt(32) = 5.657
-  EXPECT_FALSE(search::certainly_apart(box(-3, -2, -3, -2), box(2, 3, 2, 3), 5.66));
+  options.max_nodes = 1;  // the order is chosen before the search starts
+  const SearchResult defaulted = search_receivers(s.instance, options);
+  EXPECT_TRUE(defaulted.extent_defaulted);
+  EXPECT_TRUE(defaulted.reordered());
+  const std::string origin = std::to_string(defaulted.receiver_order[0] + 1);
+  EXPECT_NE(defaulted.brief_report().find("default extent from receiver " + origin), std::string::npos)
+      << defaulted.brief_report();
+  options.extent = 2;
+  EXPECT_FALSE(search_receivers(s.instance, options).reordered());
+  options.extent.reset();
+  s.instance.extent = 2;
+  const SearchResult given = search_receivers(s.instance, options);
+  EXPECT_FALSE(given.reordered());
+  EXPECT_EQ(given.variables, (std::vector<std::string>{"x2", "x3", "y3", "x4", "y4"}));
 }
 
 }  // namespace

@@ -59,6 +59,7 @@ struct ProtocolArgs {
   std::vector<std::string> strategies = {"default", "paper"};
   double max_seconds = 60;
   int threads = 0;
+  bool default_extent = false;  // drop the setup's extent (2): the search's default, about any receiver
   std::string csv = "bench_protocol.csv";
 };
 
@@ -76,7 +77,8 @@ int run_protocol(const ProtocolArgs& a) {
         sim.signals = m;
         sim.seed = static_cast<std::uint64_t>(m) * 1000 + static_cast<std::uint64_t>(run);
         if (noise == "jitter") sim.uniform_noise = 5e-4;
-        const tdoa::Simulation s = tdoa::simulate(sim);
+        tdoa::Simulation s = tdoa::simulate(sim);
+        if (a.default_extent) s.instance.extent.reset();
         std::map<std::string, double> seconds_of;
         for (const std::string& strategy : a.strategies) {
           SearchOptions options;
@@ -248,9 +250,11 @@ int main(int argc, char** argv) {
   protocol->add_option("--noise", p.noises, "exact and/or jitter")->delimiter(',');
   protocol->add_option("--strategies", p.strategies, "default, bisect (default without narrowing), widest (default bisecting the widest coordinate), keep-order (default with the gauge on receivers 1, 2, 3) and/or paper")
       ->delimiter(',')
-      ->check(CLI::IsMember({"default", "bisect", "widest", "paper"}));
+      ->check(CLI::IsMember({"default", "bisect", "widest", "keep-order", "paper"}));
   protocol->add_option("--max-seconds", p.max_seconds, "Limit per search")->capture_default_str();
   protocol->add_option("--threads", p.threads, "Threads (0: all)");
+  protocol->add_flag("--default-extent", p.default_extent,
+                     "Drop the setup's extent 2: the search's default extent, from the receiver it puts at the origin");
   protocol->add_option("--csv", p.csv, "CSV output")->capture_default_str();
 
   int signals = 20, threads = 0;

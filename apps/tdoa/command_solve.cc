@@ -118,7 +118,8 @@ Run add_solve_command(CLI::App& app) {
   command->add_option("--eps", a->eps,
                       "Timing tolerance in the instance's time unit (default: the instance's), or 'auto': "
                       "the smallest eps that explains the data, bracketed by certified searches");
-  command->add_option("--extent", a->extent, "Radius around receiver 1 holding everything (default: the instance's)");
+  command->add_option("--extent", a->extent, "Radius around receiver 1 holding everything (default: the instance's, else 4 x the largest "
+                      "time difference, from the receiver the search puts at the origin)");
   command->add_option("--width", a->width, "Target box radius (default: c*eps, at least 1e-4 x extent)");
   command->add_option("--threads", a->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
   command->add_option("--strategy", a->strategy, "default, or paper (Schindelhauer & Wendeberg's Algorithm 1)")
@@ -136,8 +137,8 @@ Run add_solve_command(CLI::App& app) {
                    "Default strategy: report clusters whose representative fails as the search at --width "
                    "leaves them, without searching their boxes again at finer widths");
   command->add_flag("--keep-order", a->keep_order,
-                   "Default strategy: fix the gauge of the searched boxes on receivers 1, 2, 3 as given, not "
-                   "on the order chosen for speed (a receiver of the closest pair at the origin)");
+                   "Default strategy, default extent: fix the gauge of the searched boxes on receivers 1, 2, 3 "
+                   "as given, not on the order chosen for speed (a receiver of the closest pair at the origin)");
   command->add_flag("--toa", a->toa, "Known emission times: the times are times of flight (as '# mode: toa')");
   command->add_option("-o,--out", a->out, "Write the result (JSON) here");
   command->add_flag("--boxes", a->boxes, "Include every solution box in the result file");

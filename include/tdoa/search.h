@@ -52,7 +52,9 @@ struct SearchProgress {
 
 struct SearchOptions {
   std::optional<double> eps;     // time units; default: the instance's eps (one is required)
-  std::optional<double> extent;  // default: the instance's, else 4 x the largest time difference
+  // Sources and receivers lie within this distance of receiver 1. Default: the instance's, else
+  // 4 x the largest time difference (times c), then measured from the receiver at the gauge origin.
+  std::optional<double> extent;
   std::optional<double> width;   // target box radius; default c * eps, not below 1e-4 x extent
   int threads = 0;               // 0: all cores
   SearchStrategy strategy = SearchStrategy::kDefault;
@@ -68,9 +70,10 @@ struct SearchOptions {
   // and 64 times finer widths (within a quarter of the search's nodes), so that clusters only a
   // coarse width left standing are excluded. Off: clusters as the search at `width` leaves them.
   bool resolve = true;
-  // Default strategy, TDOA receiver side: fix the gauge on the receivers choose_receiver_order
-  // picks (a receiver of the closest pair at the origin) rather than on receivers 1, 2, 3. Off:
-  // the instance's order, as the paper's strategy always uses.
+  // Default strategy, TDOA receiver side, default extent: fix the gauge on the receivers
+  // choose_receiver_order picks (a receiver of the closest pair at the origin) rather than on
+  // receivers 1, 2, 3; the extent is then measured from that receiver. A given extent, the paper's
+  // strategy, or off: the instance's order.
   bool reorder = true;
   double max_seconds = std::numeric_limits<double>::infinity();
   std::int64_t max_nodes = 0;            // 0: no limit
@@ -98,8 +101,9 @@ struct SearchResult {
   std::string side_reason;                   // why, when it was chosen automatically
   std::vector<std::string> variables;        // names of the box coordinates, in order
   // The gauge the boxes are in: receiver_order[0] (0-based) at the origin, [1] on the positive
-  // x-axis, [2] above it; 0, 1, 2, ... unless the search reordered (SearchOptions::reorder).
-  // Configurations are always reported in the instance's own gauge (receiver 1 at the origin).
+  // x-axis, [2] above it; 0, 1, 2, ... unless the search reordered (SearchOptions::reorder), and
+  // the extent is measured from receiver_order[0]. Configurations are always reported in the
+  // instance's own gauge (receiver 1 at the origin).
   std::vector<int> receiver_order;
   bool reordered() const;  // receiver_order is not 0, 1, 2, ...
   double eps = 0, extent = 0, width = 0;     // what the search used

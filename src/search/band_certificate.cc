@@ -7,7 +7,6 @@
 #include "search/band_test.h"
 #include "search/interval.h"
 
-#include <algorithm>
 #include <vector>
 
 namespace tdoa::search {
@@ -40,21 +39,6 @@ bool certainly_outside_extent(const ReceiverBox& box, double extent) {
   CGAL::Protect_FPU_rounding<true> protect;
   auto gap = [](double lo, double hi) { return lo > 0 ? Interval(lo) : (hi < 0 ? -Interval(hi) : Interval(0)); };
   const Interval gx = gap(box.x_lo, box.x_hi), gy = gap(box.y_lo, box.y_hi);
-  return (gx * gx + gy * gy).inf() > (Interval(extent) * extent).sup();
-}
-
-bool certainly_apart(const ReceiverBox& a, const ReceiverBox& b, double extent) {
-  // The gap between the boxes along each axis; as above, clearly close pairs are decided in double.
-  const double dx = std::max({0.0, a.x_lo - b.x_hi, b.x_lo - a.x_hi});
-  const double dy = std::max({0.0, a.y_lo - b.y_hi, b.y_lo - a.y_hi});
-  if (dx * dx + dy * dy < extent * extent * (1 - 1e-12)) return false;
-  CGAL::Protect_FPU_rounding<true> protect;
-  auto gap = [](double a_lo, double a_hi, double b_lo, double b_hi) {
-    if (a_lo > b_hi) return Interval(a_lo) - b_hi;
-    if (b_lo > a_hi) return Interval(b_lo) - a_hi;
-    return Interval(0);
-  };
-  const Interval gx = gap(a.x_lo, a.x_hi, b.x_lo, b.x_hi), gy = gap(a.y_lo, a.y_hi, b.y_lo, b.y_hi);
   return (gx * gx + gy * gy).inf() > (Interval(extent) * extent).sup();
 }
 

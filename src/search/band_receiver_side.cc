@@ -59,13 +59,12 @@ class BandCellTest : public CellTest {
 class BandReceiverSide : public Side {
  public:
   BandReceiverSide(const Instance& instance, double eps, double extent, const BandSideOptions& options)
-      : n_(instance.num_receivers()), options_(options), extent_(extent) {
+      : n_(instance.num_receivers()), options_(options) {
     problem_.speed = instance.speed;
     problem_.time_unit = instance.time_unit;
     problem_.sample_rate = instance.sample_rate;
     problem_.eps = eps;
-    // Everything lies within the extent of the anchor, and the anchor within it of the origin.
-    problem_.extent = options.anchor == 0 ? extent : 2 * extent;
+    problem_.extent = extent;
     problem_.speed_per_unit = instance.speed_per_time_unit();
     for (int j = 0; j < instance.num_signals(); ++j) {
       SignalData signal;
@@ -84,11 +83,6 @@ class BandReceiverSide : public Side {
     Cell cell;
     cell.lo.assign(static_cast<std::size_t>(2 * n_ - 3), -r);
     cell.hi.assign(static_cast<std::size_t>(2 * n_ - 3), r);
-    if (const int a = options_.anchor; a > 0) {  // the anchor within the extent of the origin
-      for (const int k : {gauge_x_index(a), gauge_y_index(a)}) {
-        if (k >= 0) cell.lo[static_cast<std::size_t>(k)] = -extent_, cell.hi[static_cast<std::size_t>(k)] = extent_;
-      }
-    }
     cell.lo[0] = 0;  // receiver 2 on the positive x-axis
     if (n_ >= 3) cell.lo[2] = 0;  // receiver 3 in the upper half plane
     // Per signal: the direction last found feasible; then its source region (x_lo NaN: none yet)
@@ -131,15 +125,12 @@ class BandReceiverSide : public Side {
   const BandProblem& problem() const { return problem_; }
   const std::vector<SignalData>& signals() const { return signals_; }
   int n() const { return n_; }
-  int anchor() const { return options_.anchor; }
-  double extent() const { return extent_; }  // around the anchor
   bool narrows() const { return options_.narrow; }
   bool smears() const { return options_.smear; }
 
  private:
   int n_;
   BandSideOptions options_;
-  double extent_;
   BandProblem problem_;
   std::vector<SignalData> signals_;
 };
@@ -150,13 +141,6 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
   side_.receiver_boxes(cell.lo, cell.hi, &boxes_);
   for (int i = 1; i < side_.n(); ++i) {
     if (certainly_outside_extent(boxes_[static_cast<std::size_t>(i)], side_.problem().extent)) return false;
-  }
-  if (const int a = side_.anchor(); a > 0) {
-    const ReceiverBox& anchor = boxes_[static_cast<std::size_t>(a)];
-    for (int i = 1; i < side_.n(); ++i) {
-      if (i != a && certainly_apart(boxes_[static_cast<std::size_t>(i)], anchor, side_.extent())) return false;
-    }
-    if (certainly_outside_extent(anchor, side_.extent())) return false;
   }
   const std::vector<SignalData>& signals = side_.signals();
   const bool smears = side_.smears();

@@ -126,8 +126,6 @@ class BandTester {
 
 // Certified: true only if receiver box `box` has no point within `extent` of the origin.
 bool certainly_outside_extent(const ReceiverBox& box, double extent);
-// Certified: true only if no point of `a` is within `extent` of a point of `b`.
-bool certainly_apart(const ReceiverBox& a, const ReceiverBox& b, double extent);
 
 // The tightest rigorous radius of a box around a centre (interval arithmetic, rounded up).
 double certified_radius(double x_lo, double x_hi, double y_lo, double y_hi, double cx, double cy);

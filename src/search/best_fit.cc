@@ -178,14 +178,14 @@ BestFitResult fit_eps(const Instance& instance, const BestFitOptions& options) {
   fit.closed = fit.bracketed && gap <= options.relative_gap;
   if (fit.closed) {
     fit.message = "bracketed to a relative gap of " + figure(gap);
-  } else if (fit.bracketed) {
-    const std::string why = !fit.message.empty() ? fit.message
-                            : fit.searches >= options.max_searches
+  } else if (!fit.message.empty()) {
+    if (fit.bracketed) fit.message = "bracketed to a relative gap of " + figure(gap) + " (" + fit.message + ")";
+  } else {
+    const std::string why = fit.searches >= options.max_searches
                                 ? "the budget of " + std::to_string(options.max_searches) + " searches was spent"
-                                : "the time limit was reached";
-    fit.message = "bracketed to a relative gap of " + figure(gap) + " (" + why + ")";
-  } else if (fit.message.empty()) {
-    fit.message = "no eps proven infeasible";
+                                : !time_left() ? "the time limit was reached" : "";
+    fit.message = fit.bracketed ? "bracketed to a relative gap of " + figure(gap) : "no eps proven infeasible";
+    if (!why.empty()) fit.message += " (" + why + ")";
   }
   return fit;
 }

@@ -69,7 +69,6 @@ double default_extent(const Instance& instance) {
 }
 
 // The side that searches `side` (not kAuto): TDOA receivers by bands, everything else by rings.
-// `band.anchor` must be where instance receiver 1 was searched (receiver_order).
 std::unique_ptr<search::Side> make_side(const Instance& instance, SearchSide side, double eps, double extent,
                                         const search::BandSideOptions& band = {}) {
   if (side == SearchSide::kSenders) return search::make_ring_sender_side(instance, eps, extent);
@@ -77,16 +76,13 @@ std::unique_ptr<search::Side> make_side(const Instance& instance, SearchSide sid
   return search::make_band_receiver_side(instance, eps, extent, band);
 }
 
-// Where the instance's receiver 1 was searched.
-int anchor_of(const std::vector<int>& order) {
-  return static_cast<int>(std::find(order.begin(), order.end(), 0) - order.begin());
-}
-
 // Whether the search reorders the receivers (receiver_order.h): the default strategy's TDOA
-// receiver side, unless told not to.
+// receiver side, unless told not to, and only when the extent is its default. The extent bounds
+// distances from the receiver at the gauge origin, where the band test is tightest; a given
+// extent is about receiver 1, so it keeps the instance's order.
 bool reorders(const Instance& instance, SearchSide side, const SearchOptions& options) {
   return options.reorder && options.strategy == SearchStrategy::kDefault && side == SearchSide::kReceivers &&
-         instance.mode == Mode::kTdoa;
+         instance.mode == Mode::kTdoa && !options.extent && !instance.extent;
 }
 
 // A cluster with its solution boxes.
@@ -105,9 +101,8 @@ constexpr double kMinimaxReach = 2;
 // inside it lies close by.
 Solution represent(const Instance& instance, const search::Side& side, const Box& box, const Box& region,
                    const SearchResult& result) {
-  const int anchor = anchor_of(result.receiver_order);
   const auto within = [&](const Configuration& c) {
-    return search::refined_inside(side.coordinates(c), c, region, result.extent, result.width, anchor);
+    return search::refined_inside(side.coordinates(c), c, region, result.extent, result.width);
   };
   const Configuration start = to_gauge_frame(side.start(box));
   Configuration refined = start;
@@ -324,9 +319,8 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   result.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 
   const bool by_default = options.strategy == SearchStrategy::kDefault;
-  const std::unique_ptr<search::Side> side =
-      make_side(instance, result.side, result.eps, result.extent,
-                {by_default && options.narrow, by_default && options.smear, anchor_of(order)});
+  const std::unique_ptr<search::Side> side = make_side(instance, result.side, result.eps, result.extent,
+                                                       {by_default && options.narrow, by_default && options.smear});
   result.variables = reordered ? search::ordered_variable_names(order) : side->variables();
 
   search::Exploration exploration = search::explore(

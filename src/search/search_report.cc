@@ -28,8 +28,8 @@ std::string SearchResult::brief_report() const {
   if (reordered() && receiver_order.size() >= 3) {
     const auto label = [this](std::size_t k) { return std::to_string(receiver_order[k] + 1); };
     report += "  boxes in the gauge of receiver " + label(0) + " at the origin, " + label(1) + " on the x-axis, " +
-              label(2) + " above it (chosen for speed; --keep-order: 1, 2, 3); configurations with receiver 1 "
-              "at the origin\n";
+              label(2) + " above it, the default extent from receiver " + label(0) +
+              " (chosen for speed; --keep-order: 1, 2, 3); configurations with receiver 1 at the origin\n";
   }
   report += "  " + std::to_string(clusters.size()) + " cluster(s), " + std::to_string(nodes) + " nodes in " +
             figure(seconds) + " s on " + std::to_string(threads) + " thread(s)\n";

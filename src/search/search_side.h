@@ -35,13 +35,9 @@ class Side {
 // steps before it is split (band_contractor.h); `smear`: ask the engine to bisect where the
 // signals' conditions vary most (band_smear.h) rather than the widest coordinate. (Smear on the
 // ring sides was tried: more nodes for TDOA senders, little either way for TOA; see SENDERS.md.)
-// `anchor`: the receiver (0-based, in the searched order) the extent is measured from. Where it
-// is not the origin, receivers and sources may lie up to twice the extent from the origin, and a
-// cell is also discarded when some receiver is certainly farther than the extent from the anchor.
 struct BandSideOptions {
   bool narrow = false;
   bool smear = false;
-  int anchor = 0;
 };
 
 // TDOA receivers, tested signal by signal with hyperbolic bands around a focus.

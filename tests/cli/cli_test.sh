@@ -112,14 +112,20 @@ expect 0 "^UNIQUE: one cluster; 4 unverified cluster.s. searched again down to w
   "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q --keep-order
 expect 0 "^AMBIGUOUS: 5 cluster.s.; 4 representative.s. not verified" -- \
   "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q --no-resolve --keep-order
-# By default receiver 3 goes to the origin (receivers 2 and 3 are closest) and the search is
-# unique at once; the receivers are still reported with receiver 1 at the origin.
-expect 0 "^UNIQUE: one cluster$" -- "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q --no-resolve
-expect 0 "boxes in the gauge of receiver 3 at the origin, 1 on the x-axis, 2 above it" -- \
-  "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q
-expect 0 "^UNIQUE" -- "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q -o "$work/m5.solved.json"
+# Without an extent (the default extent) receiver 3 goes to the origin (receivers 2 and 3 are
+# closest); the receivers are still reported with receiver 1 at the origin. A given extent is
+# about receiver 1: the instance's order.
+grep -v '^# extent' "$work/m5.csv" >"$work/m5-free.csv"
+expect 0 "boxes in the gauge of receiver 3 at the origin, 1 on the x-axis, 2 above it, the default extent from receiver 3" -- \
+  "$tdoa" solve "$work/m5-free.csv" --eps 1e-9 --width 1e-3 -q -o "$work/m5.solved.json"
 expect 0 "^PASS" -- "$tdoa" verify "$work/m5.csv" "$work/m5.solved.json" --eps 1e-9
 expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/m5.solved.json" "$work/m5.truth.json" --max-error 1e-6
+if "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 -q --max-nodes 1 2>&1 | grep -q "gauge of receiver"; then
+  echo "FAIL: a search with the file's extent reordered the receivers"
+  failed=$((failed + 1))
+else
+  passed=$((passed + 1))
+fi
 expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/solved.json" "$data/unit-disc.truth.json" --max-error 1e-6
 expect 5 "^INCOMPLETE: stopped by a limit" -- "$tdoa" solve "$data/unit-disc.csv" --max-nodes 500 -q -o "$work/partial.json"
 expect 0 '"status": "INCOMPLETE"' -- cat "$work/partial.json"
