@@ -1,4 +1,5 @@
 #include <tdoa/best_fit.h>
+#include "search/receiver_order.h"
 #include "search/refined_inside.h"
 #include <tdoa/refine.h>
 #include <tdoa/verify.h>
@@ -41,7 +42,9 @@ void tighten_representatives(const Instance& instance, SearchResult* result) {
     Configuration tight = representative.configuration;
     refine_max_residual(instance, &tight);
     tight = to_gauge_frame(tight);
-    if (!search::refined_inside(search_variables_of(instance, *result, tight), tight, cluster.hull,
+    // The extent is measured from the receiver the search put at the origin.
+    if (!search::refined_inside(search_variables_of(instance, *result, tight),
+                                search::receivers_in_order(tight, result->receiver_order), cluster.hull,
                                 result->extent, result->width)) {
       continue;
     }
