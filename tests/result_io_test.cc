@@ -20,6 +20,8 @@ Result example_result() {
   result.status = status::kAmbiguous;
   result.message = "two clusters";
   result.eps = 1e-3;
+  result.extent = 2.5;
+  result.extent_receiver = 3;
   for (int k = 0; k < 2; ++k) {
     Solution solution;
     solution.configuration.receivers = testing::random_matrix(2, 4, next_seed());
@@ -41,6 +43,8 @@ TEST(ResultJson, RoundTripsEveryField) {
   EXPECT_EQ(b.status, a.status);
   EXPECT_EQ(b.message, a.message);
   EXPECT_EQ(b.eps, a.eps);
+  EXPECT_EQ(b.extent, a.extent);
+  EXPECT_EQ(b.extent_receiver, 3);
   ASSERT_EQ(b.solutions.size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) {
     EXPECT_EQ(b.solutions[k].configuration.receivers, a.solutions[k].configuration.receivers);

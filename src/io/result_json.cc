@@ -96,6 +96,10 @@ std::string format_result_json(const Result& result) {
   out["length_unit"] = result.length_unit;
   out["time_unit"] = result.time_unit;
   out["eps"] = result.eps ? io::Json(*result.eps) : io::Json(nullptr);
+  if (result.extent) {
+    out["extent"] = *result.extent;
+    out["extent_receiver"] = result.extent_receiver;
+  }
   io::Json solutions = io::Json::array();
   for (const Solution& solution : result.solutions) {
     io::Json s;
@@ -158,6 +162,8 @@ Result parse_result_json(std::string_view text, const std::string& file) {
   result.length_unit = root.string("length_unit");
   result.time_unit = root.string("time_unit");
   if (root.has("eps") && !root.get("eps").is_null()) result.eps = root.number("eps");
+  if (root.has("extent")) result.extent = root.number("extent");
+  if (root.has("extent_receiver")) result.extent_receiver = static_cast<int>(root.integer("extent_receiver", 1, 1 << 20));
 
   const io::Json& solutions = root.get("solutions");
   if (!solutions.is_array()) throw InputError(root.where("solutions"), "expected an array of solutions");

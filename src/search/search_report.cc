@@ -52,6 +52,8 @@ Result SearchResult::to_result(const Instance& instance) const {
   result.length_unit = instance.length_unit;
   result.time_unit = to_string(instance.time_unit);
   result.eps = eps;
+  result.extent = extent;
+  result.extent_receiver = receiver_order.empty() ? 1 : receiver_order[0] + 1;
   result.box_variables = variables;
   for (const SearchCluster& cluster : clusters) result.solutions.push_back(cluster.representative);
   if (best_so_far) result.solutions.push_back(*best_so_far);

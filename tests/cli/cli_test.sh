@@ -119,6 +119,7 @@ grep -v '^# extent' "$work/m5.csv" >"$work/m5-free.csv"
 expect 0 "boxes in the gauge of receiver 3 at the origin, 1 on the x-axis, 2 above it, the default extent from receiver 3" -- \
   "$tdoa" solve "$work/m5-free.csv" --eps 1e-9 --width 1e-3 -q -o "$work/m5.solved.json"
 expect 0 "^PASS" -- "$tdoa" verify "$work/m5.csv" "$work/m5.solved.json" --eps 1e-9
+expect 0 '"extent_receiver": 3' -- cat "$work/m5.solved.json"
 expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/m5.solved.json" "$work/m5.truth.json" --max-error 1e-6
 if "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 -q --max-nodes 1 2>&1 | grep -q "gauge of receiver"; then
   echo "FAIL: a search with the file's extent reordered the receivers"
