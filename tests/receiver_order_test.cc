@@ -99,6 +99,32 @@ TEST(ReceiverSearch, ReorderedSearchFindsTheSameSolutionInTheInstancesGauge) {
   EXPECT_TRUE(encloses({reordered.clusters[0].hull}, x));
 }
 
+// Soundness of the reordered search: on protocol instances without their extent (so that the
+// default reorders), exact and jittered, what survives encloses the truth, in boxes or open cells.
+TEST(ReceiverSearch, ReorderedSearchAlwaysEnclosesTheTruth) {
+  int reordered = 0;
+  for (const double noise : {0.0, 5e-4}) {
+    for (const std::uint64_t seed : {10002u, 10005u, 20001u, 20005u, 20019u}) {
+      SimulationOptions simulation;
+      simulation.signals = seed < 20000 ? 10 : 20;
+      simulation.seed = seed;
+      simulation.uniform_noise = noise;
+      Simulation s = simulate(simulation);
+      s.instance.extent.reset();
+      SearchOptions options;
+      options.eps = noise > 0 ? 2 * noise : 1e-9;
+      options.width = 1e-3;
+      options.keep_boxes = true;
+      options.max_nodes = 60000;
+      const SearchResult result = search_receivers(s.instance, options);
+      reordered += result.reordered() ? 1 : 0;
+      EXPECT_TRUE(encloses(result, search_variables_of(s.instance, result, s.truth)))
+          << "seed " << seed << " noise " << noise << "\n" << result.brief_report();
+    }
+  }
+  EXPECT_GE(reordered, 6);  // the check must not be vacuous
+}
+
 // An extent the instance or the options give bounds distances from receiver 1, so the search
 // keeps the instance's order; the default extent is measured from the receiver at the origin, and
 // the report says so.
