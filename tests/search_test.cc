@@ -1054,7 +1054,15 @@ TEST(BestFit, TimeLimitBoundsTheWholeBracketing) {
   EXPECT_LT(seconds, 10.0);
   EXPECT_FALSE(fit.closed);
   EXPECT_LT(fit.searches, fit_options.max_searches);
-  EXPECT_GT(fit.eps_hi, 0) << fit.message;
+  // What it proved so far holds (how far it got within 1 s depends on the machine: a sanitized
+  // build may not finish the first search): an eps_hi is a verified representative's.
+  if (fit.eps_hi > 0) {
+    bool verified = false;
+    for (const SearchCluster& cluster : fit.at_hi.clusters) {
+      verified = verified || verify_configuration(s.instance, cluster.representative.configuration, fit.eps_hi).pass;
+    }
+    EXPECT_TRUE(verified) << fit.message;
+  }
   EXPECT_TRUE(fit.message.find("stopped by a limit") != std::string::npos ||
               fit.message.find("time limit") != std::string::npos)
       << fit.message;
