@@ -1055,12 +1055,14 @@ TEST(BestFit, TimeLimitBoundsTheWholeBracketing) {
   EXPECT_FALSE(fit.closed);
   EXPECT_LT(fit.searches, fit_options.max_searches);
   // What it proved so far holds (how far it got within 1 s depends on the machine: a sanitized
-  // build may not finish the first search): an eps_hi is a verified representative's.
+  // build may not finish the first search): an eps_hi is that of a verified configuration (a
+  // representative, or a stopped search's best so far).
   if (fit.eps_hi > 0) {
+    std::vector<Configuration> found;
+    for (const SearchCluster& cluster : fit.at_hi.clusters) found.push_back(cluster.representative.configuration);
+    if (fit.at_hi.best_so_far) found.push_back(fit.at_hi.best_so_far->configuration);
     bool verified = false;
-    for (const SearchCluster& cluster : fit.at_hi.clusters) {
-      verified = verified || verify_configuration(s.instance, cluster.representative.configuration, fit.eps_hi).pass;
-    }
+    for (const Configuration& c : found) verified = verified || verify_configuration(s.instance, c, fit.eps_hi).pass;
     EXPECT_TRUE(verified) << fit.message;
   }
   EXPECT_TRUE(fit.message.find("stopped by a limit") != std::string::npos ||
