@@ -14,6 +14,7 @@ const char* kValid =
     "# eps: 0.01\n"
     "# dim: 2\n"
     "# extent: 5\n"
+    "# diameter: 7\n"
     "# a comment without a colon is ignored\n"
     "## so is a line starting with two hashes: even with a colon\n"
     "event,m1,m2,m3,m4\n"
@@ -30,6 +31,7 @@ TEST(InstanceCsv, ReadsMetadataNamesAndTimes) {
   EXPECT_EQ(*instance.eps, 0.01);
   EXPECT_EQ(instance.dim, 2);
   EXPECT_EQ(*instance.extent, 5);
+  EXPECT_EQ(instance.diameter, 7.0);
   EXPECT_EQ(instance.signal_column, "event");
   EXPECT_EQ(instance.receivers, (std::vector<std::string>{"m1", "m2", "m3", "m4"}));
   EXPECT_EQ(instance.signals, (std::vector<std::string>{"clap1", "clap2"}));
@@ -89,6 +91,7 @@ TEST(InstanceCsv, FormatReadsBackIdentically) {
   EXPECT_EQ(again.time_unit, instance.time_unit);
   EXPECT_EQ(*again.eps, *instance.eps);
   EXPECT_EQ(*again.extent, *instance.extent);
+  EXPECT_EQ(again.diameter, instance.diameter);
   for (int i = 0; i < 4; ++i) {
     for (int j = 0; j < 2; ++j) {
       EXPECT_EQ(again.heard(i, j), instance.heard(i, j));
@@ -178,6 +181,25 @@ TEST(InstanceCsvErrors, TimeDifferenceBeyondTheExtent) {
   const std::string toa = "# mode: toa\n# extent: 1\n# unit: ms\ns,a,b,c\n1,1,1,1\n";
   EXPECT_INPUT_ERROR_AT(parse_instance_csv(toa + "2,1,7,1\n"), 6, 5, "time of flight 7 ms to 'b'");
   EXPECT_INPUT_ERROR_AT(parse_instance_csv(toa + "2,1,-1,1\n"), 6, 5, "negative");
+}
+
+TEST(InstanceCsvErrors, TimeDifferenceBeyondTheDiameter) {
+  // Every two points are at most 1 m apart: at 343 m/s a signal's times span at most 2.92 ms
+  // (plus 2 eps), whichever receivers heard it; with extent 1 alone it could be 5.83 ms.
+  const std::string head = "# diameter: 1\n# unit: ms\n# eps: 0.01\ns,a,b,c\n1,0,1,0.5\n";
+  const Instance fine = parse_instance_csv(head + "2,,2.9,0\n");
+  EXPECT_EQ(fine.diameter, 1.0);
+  EXPECT_FALSE(fine.extent);
+  EXPECT_INPUT_ERROR_AT(parse_instance_csv(head + "2,,5,0\n"), 6, 4, "larger than diameter 1 allows");
+  // With an extent as well, both hold: extent 2 would allow 5 ms between receiver 1 and 'b'.
+  EXPECT_INPUT_ERROR_AT(parse_instance_csv("# extent: 2\n" + head + "2,0,5,0\n"), 7, 5,
+                        "between 'a' and 'b' is larger than diameter 1 allows");
+  // In TOA mode a time of flight beyond the diameter is impossible.
+  const std::string toa = "# mode: toa\n# diameter: 1\n# unit: ms\ns,a,b,c\n1,1,1,1\n";
+  EXPECT_NO_THROW(parse_instance_csv(toa + "2,1,2.9,1\n"));
+  EXPECT_INPUT_ERROR_AT(parse_instance_csv(toa + "2,1,3.5,1\n"), 6, 5, "time of flight 3.5 ms to 'b'");
+  EXPECT_INPUT_ERROR_AT(parse_instance_csv("# diameter: -1\ns,a,b,c\n1,0,0,0\n2,0,0,0\n"), 1, 3,
+                        "diameter must be positive");
 }
 
 TEST(InstanceCsvErrors, MalformedText) {

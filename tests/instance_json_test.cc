@@ -6,12 +6,12 @@ namespace tdoa {
 namespace {
 
 const char* kCsv =
-    "# speed: 340\n# unit: ms\n# eps: 0.01\n# extent: 5\n"
+    "# speed: 340\n# unit: ms\n# eps: 0.01\n# extent: 5\n# diameter: 6\n"
     "event,m1,m2,m3,m4\nclap1,1.0,2.0,,nan\nclap2,1.5,1.7,1.9,2\n";
 
 const char* kJson = R"({
   "format": "tdoa-instance", "version": 1,
-  "speed": 340, "unit": "ms", "eps": 0.01, "extent": 5,
+  "speed": 340, "unit": "ms", "eps": 0.01, "extent": 5, "diameter": 6,
   "signal_column": "event",
   "receivers": ["m1", "m2", "m3", "m4"],
   "signals": [
@@ -28,6 +28,7 @@ void expect_same(const Instance& a, const Instance& b) {
   EXPECT_EQ(a.time_unit, b.time_unit);
   EXPECT_EQ(a.eps, b.eps);
   EXPECT_EQ(a.extent, b.extent);
+  EXPECT_EQ(a.diameter, b.diameter);
   EXPECT_EQ(a.dim, b.dim);
   EXPECT_EQ(a.mode, b.mode);
   ASSERT_EQ(a.times.rows(), b.times.rows());

@@ -1,7 +1,8 @@
 // The receiver order the default strategy fixes its gauge on (search/receiver_order.h): which
 // receiver goes first, that instances and configurations move consistently, that a search in
 // another order encloses the same solutions and reports configurations in the instance's own
-// gauge, and that a given extent (about receiver 1) keeps the instance's order.
+// gauge, and that a given extent (about receiver 1) keeps the instance's order while a diameter
+// (about every point) lets it change.
 #include "search/receiver_order.h"
 #include "test_support.h"
 
@@ -18,13 +19,15 @@ namespace {
 using testing::encloses;
 
 // The unit-disc setup with receiver `near` moved to `offset` from receiver `to` (0-based), exact
-// times recomputed, and without the setup's extent: the search's default extent lets it reorder.
+// times recomputed, and without the setup's extent and diameter: the search's default extent lets
+// it reorder.
 Simulation with_close_pair(int near, int to, Eigen::Vector2d offset, std::uint64_t seed, int signals) {
   SimulationOptions options;
   options.signals = signals;
   options.seed = seed;
   Simulation s = simulate(options);
   s.instance.extent.reset();
+  s.instance.diameter.reset();
   s.truth.receivers.col(near) = s.truth.receivers.col(to) + offset;
   for (int j = 0; j < s.instance.num_signals(); ++j) {
     for (int i = 0; i < s.instance.num_receivers(); ++i) {
@@ -99,35 +102,40 @@ TEST(ReceiverSearch, ReorderedSearchFindsTheSameSolutionInTheInstancesGauge) {
   EXPECT_TRUE(encloses({reordered.clusters[0].hull}, x));
 }
 
-// Soundness of the reordered search: on protocol instances without their extent (so that the
-// default reorders), exact and jittered, what survives encloses the truth, in boxes or open cells.
+// Soundness of the reordered search: on protocol instances, exact and jittered, with the setup's
+// diameter (the extent 2, then measured from the receiver at the origin) and without extent and
+// diameter (the default extent), what survives encloses the truth, in boxes or open cells.
 TEST(ReceiverSearch, ReorderedSearchAlwaysEnclosesTheTruth) {
-  int reordered = 0;
+  int reordered = 0, by_diameter = 0;
   for (const double noise : {0.0, 5e-4}) {
     for (const std::uint64_t seed : {10002u, 10005u, 20001u, 20005u, 20019u}) {
-      SimulationOptions simulation;
-      simulation.signals = seed < 20000 ? 10 : 20;
-      simulation.seed = seed;
-      simulation.uniform_noise = noise;
-      Simulation s = simulate(simulation);
-      s.instance.extent.reset();
-      SearchOptions options;
-      options.eps = noise > 0 ? 2 * noise : 1e-9;
-      options.width = 1e-3;
-      options.keep_boxes = true;
-      options.max_nodes = 60000;
-      const SearchResult result = search_receivers(s.instance, options);
-      reordered += result.reordered() ? 1 : 0;
-      EXPECT_TRUE(encloses(result, search_variables_of(s.instance, result, s.truth)))
-          << "seed " << seed << " noise " << noise << "\n" << result.brief_report();
+      for (const bool diameter : {true, false}) {
+        SimulationOptions simulation;
+        simulation.signals = seed < 20000 ? 10 : 20;
+        simulation.seed = seed;
+        simulation.uniform_noise = noise;
+        Simulation s = simulate(simulation);
+        if (!diameter) s.instance.extent.reset(), s.instance.diameter.reset();
+        SearchOptions options;
+        options.eps = noise > 0 ? 2 * noise : 1e-9;
+        options.width = 1e-3;
+        options.keep_boxes = true;
+        options.max_nodes = 60000;
+        const SearchResult result = search_receivers(s.instance, options);
+        reordered += result.reordered() ? 1 : 0;
+        by_diameter += result.reordered() && result.extent_from_diameter && result.extent == 2 ? 1 : 0;
+        EXPECT_TRUE(encloses(result, search_variables_of(s.instance, result, s.truth)))
+            << "seed " << seed << " noise " << noise << " diameter " << diameter << "\n" << result.brief_report();
+      }
     }
   }
-  EXPECT_GE(reordered, 6);  // the check must not be vacuous
+  EXPECT_GE(reordered, 12);  // the check must not be vacuous
+  EXPECT_GE(by_diameter, 6);
 }
 
 // An extent the instance or the options give bounds distances from receiver 1, so the search
-// keeps the instance's order; the default extent is measured from the receiver at the origin, and
-// the report says so.
+// keeps the instance's order; the default extent and a diameter (no larger than a given extent)
+// are measured from the receiver at the origin, and the report says so.
 TEST(ReceiverSearch, AGivenExtentKeepsTheInstancesOrder) {
   Simulation s = with_close_pair(3, 1, {0.05, -0.03}, 5, 20);
   ASSERT_NE(search::choose_receiver_order(s.instance)[0], 0);
@@ -148,6 +156,37 @@ TEST(ReceiverSearch, AGivenExtentKeepsTheInstancesOrder) {
   const SearchResult given = search_receivers(s.instance, options);
   EXPECT_FALSE(given.reordered());
   EXPECT_EQ(given.variables, (std::vector<std::string>{"x2", "x3", "y3", "x4", "y4"}));
+  // A diameter no larger than the extent is about every point: the order changes, and the
+  // diameter is the extent from the receiver at the origin.
+  s.instance.diameter = 2;
+  const SearchResult diameter = search_receivers(s.instance, options);
+  EXPECT_TRUE(diameter.reordered());
+  EXPECT_TRUE(diameter.extent_from_diameter);
+  EXPECT_FALSE(diameter.extent_defaulted);
+  EXPECT_EQ(diameter.extent, 2);
+  EXPECT_NE(diameter.brief_report().find("the diameter as extent from receiver " + origin), std::string::npos)
+      << diameter.brief_report();
+  EXPECT_EQ(diameter.to_result(s.instance).extent_receiver, diameter.receiver_order[0] + 1);
+  EXPECT_EQ(diameter.to_result(s.instance).diameter, 2.0);
+  // An extent smaller than the diameter says more about receiver 1: that order, that extent.
+  s.instance.diameter = 3;
+  const SearchResult smaller = search_receivers(s.instance, options);
+  EXPECT_FALSE(smaller.reordered());
+  EXPECT_EQ(smaller.extent, 2);
+  EXPECT_FALSE(smaller.extent_from_diameter);
+  EXPECT_EQ(smaller.diameter, 3.0);  // which still bounds every distance
+  EXPECT_NE(smaller.brief_report().find("extent 2, diameter 3"), std::string::npos) << smaller.brief_report();
+  // The options' diameter counts like the instance's; the paper's strategy keeps the order.
+  s.instance.extent.reset(), s.instance.diameter.reset();
+  options.diameter = 2.5;
+  const SearchResult optioned = search_receivers(s.instance, options);
+  EXPECT_TRUE(optioned.reordered());
+  EXPECT_EQ(optioned.extent, 2.5);
+  options.strategy = SearchStrategy::kPaper;
+  EXPECT_FALSE(search_receivers(s.instance, options).reordered());
+  options.strategy = SearchStrategy::kDefault;
+  options.diameter = -1;
+  EXPECT_NE(options.validate(s.instance), "");
 }
 
 }  // namespace

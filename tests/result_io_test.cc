@@ -22,6 +22,7 @@ Result example_result() {
   result.eps = 1e-3;
   result.extent = 2.5;
   result.extent_receiver = 3;
+  result.diameter = 2;
   for (int k = 0; k < 2; ++k) {
     Solution solution;
     solution.configuration.receivers = testing::random_matrix(2, 4, next_seed());
@@ -45,6 +46,7 @@ TEST(ResultJson, RoundTripsEveryField) {
   EXPECT_EQ(b.eps, a.eps);
   EXPECT_EQ(b.extent, a.extent);
   EXPECT_EQ(b.extent_receiver, 3);
+  EXPECT_EQ(b.diameter, 2.0);
   ASSERT_EQ(b.solutions.size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) {
     EXPECT_EQ(b.solutions[k].configuration.receivers, a.solutions[k].configuration.receivers);

@@ -87,15 +87,16 @@ bool brute_force_feasible(const std::vector<ReceiverBox>& boxes, const SignalDat
 }
 
 // Whether the source (sx, sy) admits an emission time for some receiver positions in their boxes
-// (the exact per-signal condition, with distances to the boxes themselves).
+// (the exact per-signal condition, with distances to the boxes themselves), each within `reach`.
 bool explains_in_boxes(const std::vector<ReceiverBox>& boxes, const SignalData& signal, double eps, double sx,
-                       double sy) {
+                       double sy, double reach = search::kernel::kInfinity) {
   double latest = -1e300, earliest = 1e300;
   for (std::size_t k = 0; k < signal.heard.size(); ++k) {
     const ReceiverBox& b = boxes[static_cast<std::size_t>(signal.heard[k])];
     const double gx = std::max({b.x_lo - sx, sx - b.x_hi, 0.0}), gy = std::max({b.y_lo - sy, sy - b.y_hi, 0.0});
     const double fx = std::max(b.x_hi - sx, sx - b.x_lo), fy = std::max(b.y_hi - sy, sy - b.y_lo);
-    latest = std::max(latest, signal.range[k] - eps - std::hypot(fx, fy));
+    if (std::hypot(gx, gy) > reach) return false;
+    latest = std::max(latest, signal.range[k] - eps - std::min(std::hypot(fx, fy), reach));
     earliest = std::min(earliest, signal.range[k] + eps - std::hypot(gx, gy));
   }
   return latest <= earliest;
@@ -103,9 +104,9 @@ bool explains_in_boxes(const std::vector<ReceiverBox>& boxes, const SignalData& 
 
 // Whether some source on a polar grid explains the signal so.
 bool brute_force_feasible_in_boxes(const std::vector<ReceiverBox>& boxes, const SignalData& signal, double extent,
-                                   double eps) {
+                                   double eps, double reach = search::kernel::kInfinity) {
   return somewhere_on_polar_grid(extent, 360, 300, [&](double sx, double sy) {
-    return explains_in_boxes(boxes, signal, eps, sx, sy);
+    return explains_in_boxes(boxes, signal, eps, sx, sy, reach);
   });
 }
 
@@ -269,6 +270,55 @@ TEST(BandTest, NeverPrunesWhatBruteForceExplainsOnWideBoxes) {
   EXPECT_GT(feasible, 20);
 }
 
+// With a diameter, sources lie within it of every receiver: what the test prunes then, no source
+// within the diameter of every receiver box explains (brute force), intervals and exact arithmetic
+// agree on it, and it prunes signals only sources beyond the diameter would explain. Every other
+// signal comes from a source beyond the diameter of some receiver.
+TEST(BandTest, DiameterPrunesOnlyWhatNoSourceWithinItExplains) {
+  std::mt19937 engine(17);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  BandProblem problem;
+  problem.eps = 1e-3;
+  problem.extent = 2.5;
+  problem.diameter = 1.4;
+  problem.exact_fallback = false;
+  BandProblem unbounded = problem;
+  unbounded.diameter = search::kernel::kInfinity;
+  BandTester tester(problem), without(unbounded);
+  int empty = 0, only_by_diameter = 0, feasible = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<ReceiverBox> boxes = {point_box(0, 0)};
+    for (int i = 1; i < 4; ++i) {
+      boxes.push_back(point_box(0.6 * unit(engine), 0.6 * unit(engine), 0.001 + 0.02 * std::abs(unit(engine))));
+    }
+    const double angle = std::numbers::pi * unit(engine), distance = trial % 2 ? 1.5 + 0.5 * std::abs(unit(engine))
+                                                                                : 0.8 * std::abs(unit(engine));
+    const double sx = distance * std::cos(angle), sy = distance * std::sin(angle);
+    std::vector<double> times;
+    for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy) + 0.002 * unit(engine));
+    const SignalData signal = signal_of(times);
+    double witness = 0.5, unbounded_witness = 0.5;
+    const Verdict verdict = tester.test(signal, boxes, &witness);
+    if (verdict == Verdict::kEmpty && tester.certify_last_empty(signal, boxes)) {
+      ++empty;
+      EXPECT_TRUE(tester.certify_last_empty_exactly(signal, boxes)) << "trial " << trial;
+      EXPECT_FALSE(brute_force_feasible_in_boxes(boxes, signal, problem.extent, problem.eps, problem.diameter))
+          << "trial " << trial;
+      if (without.test(signal, boxes, &unbounded_witness) == Verdict::kFeasible) ++only_by_diameter;
+    } else if (verdict == Verdict::kFeasible) {
+      ++feasible;
+      double point[2] = {std::nan(""), std::nan("")};
+      witness = 0.5;
+      ASSERT_EQ(tester.test(signal, boxes, &witness, point), Verdict::kFeasible);
+      EXPECT_TRUE(explains_in_boxes(boxes, signal, problem.eps, point[0], point[1], problem.diameter))
+          << "trial " << trial;
+    }
+  }
+  EXPECT_GT(empty, 40);  // both outcomes occur, and the diameter decides most of the far ones
+  EXPECT_GT(only_by_diameter, 40);
+  EXPECT_GT(feasible, 100);
+}
+
 // A source inherited from the parent cell that misses the child's tolerance is mended by a few
 // Newton steps: the test returns a source near it that explains the signal (checked here
 // independently) without searching directions, so the inherited direction stays as it was.
@@ -320,6 +370,24 @@ TEST(BandTest, OutsideTheExtentOnlyWhenCertain) {
   EXPECT_TRUE(certainly_outside_extent(box(1.0 + 1e-12, 2.0, 0.0, 0.0), 1));
   EXPECT_TRUE(certainly_outside_extent(box(0.8, 1.0, -1.0, -0.7), 1));     // 0.64 + 0.49 > 1
   EXPECT_TRUE(certainly_outside_extent(box(-3.0, -2.0, 2.0, 3.0), 2));
+}
+
+// Two receiver boxes are pruned as farther apart than the diameter only when certainly so.
+TEST(BandTest, ApartOnlyWhenCertain) {
+  auto box = [](double x_lo, double x_hi, double y_lo, double y_hi) {
+    ReceiverBox b;
+    b.x_lo = x_lo, b.x_hi = x_hi, b.y_lo = y_lo, b.y_hi = y_hi;
+    return b;
+  };
+  const ReceiverBox unit = box(0, 1, 0, 1);
+  EXPECT_FALSE(search::certainly_apart(unit, box(0.5, 3, 0.5, 3), 0.1));     // overlapping
+  EXPECT_FALSE(search::certainly_apart(unit, box(2, 3, 0, 1), 1));           // 1 apart: may be exactly D
+  EXPECT_FALSE(search::certainly_apart(box(2, 3, 0, 1), unit, 1));
+  EXPECT_FALSE(search::certainly_apart(unit, box(1.6, 2, 1.8, 2), 1));       // 0.36 + 0.64 = 1 up to rounding
+  EXPECT_TRUE(search::certainly_apart(unit, box(2 + 1e-12, 3, 0, 1), 1));
+  EXPECT_TRUE(search::certainly_apart(unit, box(1.7, 2, 1.8, 2), 1));        // 0.49 + 0.64 > 1
+  EXPECT_TRUE(search::certainly_apart(box(-3, -2, -3, -2), unit, 2.8));      // 2 sqrt(2) > 2.8
+  EXPECT_FALSE(search::certainly_apart(box(-3, -2, -3, -2), unit, 2.9));
 }
 
 TEST(BandTest, DegenerateCases) {

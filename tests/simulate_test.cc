@@ -15,12 +15,20 @@ SimulationOptions with_setup(Setup setup) {
   return options;
 }
 
-// Everything lies within the stated extent of receiver 1, and the instance is valid.
+// Everything lies within the stated extent of receiver 1, every two points within the stated
+// diameter of each other, and the instance is valid.
 void expect_consistent(const Simulation& s) {
   const Eigen::VectorXd origin = s.truth.receivers.col(0);
   const double extent = *s.instance.extent;
   EXPECT_LE((s.truth.receivers.colwise() - origin).colwise().norm().maxCoeff(), extent);
   EXPECT_LE((s.truth.sources.colwise() - origin).colwise().norm().maxCoeff(), extent);
+  if (s.instance.diameter) {
+    Eigen::MatrixXd points(s.truth.dim(), s.truth.receivers.cols() + s.truth.sources.cols());
+    points << s.truth.receivers, s.truth.sources;
+    for (Eigen::Index k = 0; k < points.cols(); ++k) {
+      EXPECT_LE((points.colwise() - points.col(k)).colwise().norm().maxCoeff(), *s.instance.diameter);
+    }
+  }
   EXPECT_EQ(s.instance.dim, s.truth.dim());
   EXPECT_NO_THROW(validate_instance(s.instance));
 }
@@ -32,6 +40,7 @@ TEST(Simulate, UnitDiscAsSchindelhauerWendeberg) {
   EXPECT_EQ(s.instance.speed, 1);
   EXPECT_LE(s.truth.receivers.colwise().norm().maxCoeff(), 1);
   EXPECT_LE(s.truth.sources.colwise().norm().maxCoeff(), 1);
+  EXPECT_EQ(s.instance.diameter, 2.0);  // the unit disc's
   expect_consistent(s);
 }
 

@@ -59,7 +59,7 @@ struct ProtocolArgs {
   std::vector<std::string> strategies = {"default", "paper"};
   double max_seconds = 60;
   int threads = 0;
-  bool default_extent = false;  // drop the setup's extent (2): the search's default, about any receiver
+  bool default_extent = false;  // drop the setup's extent and diameter (2): the search's default, about any receiver
   std::string csv = "bench_protocol.csv";
 };
 
@@ -78,9 +78,12 @@ int run_protocol(const ProtocolArgs& a) {
         sim.seed = static_cast<std::uint64_t>(m) * 1000 + static_cast<std::uint64_t>(run);
         if (noise == "jitter") sim.uniform_noise = 5e-4;
         tdoa::Simulation s = tdoa::simulate(sim);
-        if (a.default_extent) s.instance.extent.reset();
+        if (a.default_extent) s.instance.extent.reset(), s.instance.diameter.reset();
+        tdoa::Instance without_diameter = s.instance;  // "no-diameter": the extent about receiver 1 alone
+        without_diameter.diameter.reset();
         std::map<std::string, double> seconds_of;
         for (const std::string& strategy : a.strategies) {
+          const tdoa::Instance& instance = strategy == "no-diameter" ? without_diameter : s.instance;
           SearchOptions options;
           options.eps = noise == "jitter" ? 1e-3 : 1e-9;
           options.width = 1e-3;
@@ -91,8 +94,8 @@ int run_protocol(const ProtocolArgs& a) {
           options.narrow = strategy != "bisect";  // "bisect": the default strategy without narrowing
           options.smear = strategy != "widest";   // "widest": the default strategy bisecting the widest coordinate
           options.reorder = strategy != "keep-order";  // "keep-order": the gauge on receivers 1, 2, 3
-          const SearchResult r = tdoa::search_receivers(s.instance, options);
-          const Eigen::VectorXd truth = tdoa::search_variables_of(s.instance, r, s.truth);
+          const SearchResult r = tdoa::search_receivers(instance, options);
+          const Eigen::VectorXd truth = tdoa::search_variables_of(instance, r, s.truth);
           const bool enclosed = inside_any(r.boxes, truth) || inside_any(r.open, truth);
           int verified = 0;
           for (const auto& c : r.clusters) verified += c.representative.verified ? 1 : 0;
@@ -248,13 +251,13 @@ int main(int argc, char** argv) {
   protocol->add_option("--runs", p.runs, "Instances per m")->capture_default_str();
   protocol->add_option("--m", p.signals, "Numbers of signals")->delimiter(',');
   protocol->add_option("--noise", p.noises, "exact and/or jitter")->delimiter(',');
-  protocol->add_option("--strategies", p.strategies, "default, bisect (default without narrowing), widest (default bisecting the widest coordinate), keep-order (default with the gauge on receivers 1, 2, 3) and/or paper")
+  protocol->add_option("--strategies", p.strategies, "default, bisect (default without narrowing), widest (default bisecting the widest coordinate), keep-order (default with the gauge on receivers 1, 2, 3), no-diameter (default on the instances without the setup's diameter: extent 2 about receiver 1, as before 2026-12-21) and/or paper")
       ->delimiter(',')
-      ->check(CLI::IsMember({"default", "bisect", "widest", "keep-order", "paper"}));
+      ->check(CLI::IsMember({"default", "bisect", "widest", "keep-order", "no-diameter", "paper"}));
   protocol->add_option("--max-seconds", p.max_seconds, "Limit per search")->capture_default_str();
   protocol->add_option("--threads", p.threads, "Threads (0: all)");
   protocol->add_flag("--default-extent", p.default_extent,
-                     "Drop the setup's extent 2: the search's default extent, from the receiver it puts at the origin");
+                     "Drop the setup's extent and diameter 2: the search's default extent, from the receiver it puts at the origin");
   protocol->add_option("--csv", p.csv, "CSV output")->capture_default_str();
 
   int signals = 20, threads = 0;

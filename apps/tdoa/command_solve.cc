@@ -28,7 +28,7 @@ extern "C" void on_interrupt(int) { interrupted.store(true); }
 struct SolveArguments {
   std::string instance;
   std::string eps;
-  double extent = 0, width = 0;
+  double extent = 0, diameter = 0, width = 0;
   int threads = 0;
   std::string strategy = "default";
   bool no_narrow = false;
@@ -118,8 +118,12 @@ Run add_solve_command(CLI::App& app) {
   command->add_option("--eps", a->eps,
                       "Timing tolerance in the instance's time unit (default: the instance's), or 'auto': "
                       "the smallest eps that explains the data, bracketed by certified searches");
-  command->add_option("--extent", a->extent, "Radius around receiver 1 holding everything (default: the instance's, else 4 x the largest "
-                      "time difference, from the receiver the search puts at the origin)");
+  command->add_option("--extent", a->extent, "Radius around receiver 1 holding everything (default: the instance's, else the "
+                      "diameter, else 4 x the largest time difference, from the receiver the search puts at the origin)");
+  command->add_option("--diameter", a->diameter,
+                      "Largest distance between any two receivers or sources, e.g. the room's diagonal (default: the "
+                      "instance's); the search then measures it from the receiver it puts at the origin")
+      ->check(CLI::PositiveNumber);
   command->add_option("--width", a->width, "Target box radius (default: c*eps, at least 1e-4 x extent)");
   command->add_option("--threads", a->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
   command->add_option("--strategy", a->strategy, "default, or paper (Schindelhauer & Wendeberg's Algorithm 1)")
@@ -137,7 +141,7 @@ Run add_solve_command(CLI::App& app) {
                    "Default strategy: report clusters whose representative fails as the search at --width "
                    "leaves them, without searching their boxes again at finer widths");
   command->add_flag("--keep-order", a->keep_order,
-                   "Default strategy, default extent: fix the gauge of the searched boxes on receivers 1, 2, 3 "
+                   "Default strategy, extent from the diameter or the default: fix the gauge of the searched boxes on receivers 1, 2, 3 "
                    "as given, not on the order chosen for speed (a receiver of the closest pair at the origin)");
   command->add_flag("--toa", a->toa, "Known emission times: the times are times of flight (as '# mode: toa')");
   command->add_option("-o,--out", a->out, "Write the result (JSON) here");
@@ -162,6 +166,7 @@ Run add_solve_command(CLI::App& app) {
       options.eps = eps;
     }
     if (a->extent > 0) options.extent = a->extent;
+    if (a->diameter > 0) options.diameter = a->diameter;
     if (a->width > 0) options.width = a->width;
     options.threads = a->threads;
     options.strategy = a->strategy == "paper" ? SearchStrategy::kPaper : SearchStrategy::kDefault;

@@ -38,6 +38,7 @@ std::string describe_instance(const Instance& instance) {
   out += "  eps       " + (instance.eps ? exact(*instance.eps) + " " + unit : std::string("not given")) + "\n";
   out += "  extent    " + (instance.extent ? exact(*instance.extent) + " " + instance.length_unit
                                             : std::string("not given")) + "\n";
+  if (instance.diameter) out += "  diameter  " + exact(*instance.diameter) + " " + instance.length_unit + "\n";
   return out;
 }
 

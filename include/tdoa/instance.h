@@ -1,5 +1,5 @@
 // An instance: the arrival times of m signals at n synchronized receivers, and what is known
-// about the setup (propagation speed, time unit, tolerance, dimension, extent).
+// about the setup (propagation speed, time unit, tolerance, dimension, extent, diameter).
 #pragma once
 
 #include <Eigen/Core>
@@ -34,6 +34,9 @@ struct Instance {
   int dim = 2;                              // 2 (plane) or 3 (space)
   std::optional<double> extent;             // every receiver and source is within this
                                             // distance of receiver 1, in length units
+  std::optional<double> diameter;           // every two of them (receivers and sources) are
+                                            // within this distance of each other (a room's
+                                            // diagonal), in length units; implies extent
   Mode mode = Mode::kTdoa;
   std::optional<int> receiver_dim;          // dimension spanned by the receivers (<= dim)
   std::optional<int> sender_dim;            // dimension spanned by the senders (<= dim)

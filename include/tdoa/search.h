@@ -1,6 +1,7 @@
 // The certified search in the plane (Schindelhauer & Wendeberg, made rigorous): a branch-and-bound
 // that discards a box only when interval arithmetic proves that nothing in it explains the data
-// within eps. What survives encloses every configuration within the extent that explains them.
+// within eps. What survives encloses every configuration within the extent (and the diameter, if
+// one is given) that explains them.
 // Two sides share one engine: the receiver side searches receiver coordinates and tests each
 // signal; the sender side searches sender coordinates (and, for TDOA, emission times) and tests
 // each receiver (docs/SEARCH.md, docs/SENDERS.md).
@@ -37,7 +38,7 @@ const char* to_string(SearchSide side);
 enum class SearchStatus {
   kUnique,      // finished; what survived is one cluster and the data determine the receivers
   kAmbiguous,   // finished; several clusters, or the data leave degrees of freedom
-  kInfeasible,  // finished; proven that nothing within the extent explains the data at eps
+  kInfeasible,  // finished; proven that nothing within the extent (and diameter) explains the data at eps
   kIncomplete,  // a time, node or memory limit, or a cancel request, stopped the search
 };
 const char* to_string(SearchStatus status);
@@ -53,8 +54,13 @@ struct SearchProgress {
 struct SearchOptions {
   std::optional<double> eps;     // time units; default: the instance's eps (one is required)
   // Sources and receivers lie within this distance of receiver 1. Default: the instance's, else
-  // 4 x the largest time difference (times c), then measured from the receiver at the gauge origin.
+  // the diameter, else 4 x the largest time difference (times c); those two are measured from the
+  // receiver at the gauge origin.
   std::optional<double> extent;
+  // Every two points (receivers, sources) lie within this distance of each other. Default: the
+  // instance's. A diameter no larger than the extent replaces it and, being about every point,
+  // lets the search reorder the receivers.
+  std::optional<double> diameter;
   std::optional<double> width;   // target box radius; default c * eps, not below 1e-4 x extent
   int threads = 0;               // 0: all cores
   SearchStrategy strategy = SearchStrategy::kDefault;
@@ -70,10 +76,10 @@ struct SearchOptions {
   // and 64 times finer widths (within a quarter of the search's nodes), so that clusters only a
   // coarse width left standing are excluded. Off: clusters as the search at `width` leaves them.
   bool resolve = true;
-  // Default strategy, TDOA receiver side, default extent: fix the gauge on the receivers
-  // choose_receiver_order picks (a receiver of the closest pair at the origin) rather than on
-  // receivers 1, 2, 3; the extent is then measured from that receiver. A given extent, the paper's
-  // strategy, or off: the instance's order.
+  // Default strategy, TDOA receiver side, extent from the diameter or the default: fix the gauge
+  // on the receivers choose_receiver_order picks (a receiver of the closest pair at the origin)
+  // rather than on receivers 1, 2, 3; the extent is then measured from that receiver. An extent
+  // smaller than the diameter (or without one), the paper's strategy, or off: the instance's order.
   bool reorder = true;
   double max_seconds = std::numeric_limits<double>::infinity();
   std::int64_t max_nodes = 0;            // 0: no limit
@@ -108,6 +114,8 @@ struct SearchResult {
   bool reordered() const;  // receiver_order is not 0, 1, 2, ...
   double eps = 0, extent = 0, width = 0;     // what the search used
   bool extent_defaulted = false;
+  bool extent_from_diameter = false;         // the extent is the diameter (about every point)
+  std::optional<double> diameter;            // every two points within it, if one was used
   int degrees_of_freedom = 0;                // unknowns - heard entries (> 0: under-determined)
   std::vector<SearchCluster> clusters;       // largest first
   std::vector<Box> boxes;                    // with keep_boxes: every solution box, cluster by cluster

@@ -44,7 +44,7 @@ int parse_integer_value(std::string_view key, std::string_view value, const Inpu
 const std::vector<std::string>& metadata_keys() {
   static const std::vector<std::string> keys = {
       "name", "speed", "length_unit", "unit", "sample_rate", "eps", "dim",
-      "extent", "mode", "receiver_dim", "sender_dim"};
+      "extent", "diameter", "mode", "receiver_dim", "sender_dim"};
   return keys;
 }
 
@@ -110,6 +110,10 @@ void MetadataReader::apply(std::string_view raw_key, std::string_view raw_value,
     const double extent = parse_number_value(key, value, where);
     if (extent <= 0) throw InputError(where, "extent must be positive, not " + std::string(value));
     instance.extent = extent;
+  } else if (key == "diameter") {
+    const double diameter = parse_number_value(key, value, where);
+    if (diameter <= 0) throw InputError(where, "diameter must be positive, not " + std::string(value));
+    instance.diameter = diameter;
   } else if (key == "mode") {
     const std::string mode = lowercase(value);
     if (mode == "tdoa") instance.mode = Mode::kTdoa;
@@ -155,6 +159,9 @@ void check_instance(const Instance& instance, const InstanceLocator& where,
   }
   if (instance.extent && (!std::isfinite(*instance.extent) || *instance.extent <= 0)) {
     throw InputError(where.metadata("extent"), "extent must be positive and finite");
+  }
+  if (instance.diameter && (!std::isfinite(*instance.diameter) || *instance.diameter <= 0)) {
+    throw InputError(where.metadata("diameter"), "diameter must be positive and finite");
   }
 
   // Names.
@@ -237,12 +244,12 @@ void check_instance(const Instance& instance, const InstanceLocator& where,
         }
       }
     }
-    if (!instance.extent) continue;
+    if (!instance.extent && !instance.diameter) continue;
 
-    // Receivers lie within `extent` of receiver 1, so two of them are at most 2 * extent apart
-    // and receiver 1 at most `extent` from any; a time difference cannot exceed that distance.
-    const double extent = *instance.extent;
-    auto check_pair = [&](int a, int b, double distance_bound, const char* why) {
+    // A time difference cannot exceed the distance between the two receivers, nor a time of
+    // flight the distance between source and receiver; `bound` names what limits that distance.
+    auto check_pair = [&](int a, int b, double distance_bound, const char* bound, double bound_value,
+                          const char* why) {
       const double difference = instance.mode == Mode::kToa
                                     ? instance.times(b, j)
                                     : std::abs(instance.times(b, j) - instance.times(a, j));
@@ -255,30 +262,44 @@ void check_instance(const Instance& instance, const InstanceLocator& where,
                                : "time difference " + fmt(difference) + " " + unit + " between " +
                                      quoted(sa) + " and " + quoted(sb);
         throw InputError(where.entry(b, j),
-                         what + " is larger than extent " + fmt(extent) + " allows (" + fmt(allowed) +
-                             " " + unit + ": " + why + ", at speed " + fmt(instance.speed) +
-                             " " + instance.length_unit + "/s, plus 2 eps); check the times, extent and speed");
+                         what + " is larger than " + bound + " " + fmt(bound_value) + " allows (" + fmt(allowed) +
+                             " " + unit + ": " + why + ", at speed " + fmt(instance.speed) + " " +
+                             instance.length_unit + "/s, plus 2 eps); check the times, " + bound + " and speed");
       }
     };
-    for (int b = 0; b < n; ++b) {
-      if (!instance.heard(b, j)) continue;
-      if (instance.heard(0, j) && b != 0 && instance.mode == Mode::kTdoa) {
-        check_pair(0, b, extent, "receiver 1 is at most extent away from every receiver");
+    int lo = -1, hi = -1;  // the earliest and latest arrival
+    for (int i = 0; i < n; ++i) {
+      if (!instance.heard(i, j)) continue;
+      if (lo < 0 || instance.times(i, j) < instance.times(lo, j)) lo = i;
+      if (hi < 0 || instance.times(i, j) > instance.times(hi, j)) hi = i;
+    }
+    if (instance.extent) {
+      // Receivers lie within `extent` of receiver 1, so two of them are at most 2 * extent apart
+      // and receiver 1 at most `extent` from any.
+      const double extent = *instance.extent;
+      for (int b = 0; b < n; ++b) {
+        if (!instance.heard(b, j)) continue;
+        if (instance.heard(0, j) && b != 0 && instance.mode == Mode::kTdoa) {
+          check_pair(0, b, extent, "extent", extent, "receiver 1 is at most extent away from every receiver");
+        }
+        if (instance.mode == Mode::kToa) {
+          check_pair(b, b, b == 0 ? extent : 2 * extent, "extent", extent,
+                     b == 0 ? "every source is at most extent from receiver 1"
+                            : "sources and receivers are at most 2 extent apart");
+        }
       }
-      if (instance.mode == Mode::kToa) {
-        check_pair(b, b, b == 0 ? extent : 2 * extent,
-                   b == 0 ? "every source is at most extent from receiver 1"
-                          : "sources and receivers are at most 2 extent apart");
+      if (instance.mode == Mode::kTdoa) {
+        check_pair(lo, hi, 2 * extent, "extent", extent, "two receivers are at most 2 extent apart");
       }
     }
-    if (instance.mode == Mode::kTdoa) {
-      int lo = -1, hi = -1;
-      for (int i = 0; i < n; ++i) {
-        if (!instance.heard(i, j)) continue;
-        if (lo < 0 || instance.times(i, j) < instance.times(lo, j)) lo = i;
-        if (hi < 0 || instance.times(i, j) > instance.times(hi, j)) hi = i;
+    if (instance.diameter) {
+      // Every two points of the scene are at most `diameter` apart.
+      const double diameter = *instance.diameter;
+      if (instance.mode == Mode::kToa) {
+        check_pair(hi, hi, diameter, "diameter", diameter, "sources and receivers are at most diameter apart");
+      } else {
+        check_pair(lo, hi, diameter, "diameter", diameter, "two receivers are at most diameter apart");
       }
-      check_pair(lo, hi, 2 * extent, "two receivers are at most 2 extent apart");
     }
   }
 }

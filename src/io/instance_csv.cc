@@ -278,6 +278,7 @@ std::string format_instance_csv(const Instance& instance) {
   if (instance.eps) meta("eps", io::format_number(*instance.eps));
   meta("dim", std::to_string(instance.dim));
   if (instance.extent) meta("extent", io::format_number(*instance.extent));
+  if (instance.diameter) meta("diameter", io::format_number(*instance.diameter));
   if (instance.mode != Mode::kTdoa) meta("mode", to_string(instance.mode));
   if (instance.receiver_dim) meta("receiver_dim", std::to_string(*instance.receiver_dim));
   if (instance.sender_dim) meta("sender_dim", std::to_string(*instance.sender_dim));

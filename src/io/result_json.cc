@@ -100,6 +100,7 @@ std::string format_result_json(const Result& result) {
     out["extent"] = *result.extent;
     out["extent_receiver"] = result.extent_receiver;
   }
+  if (result.diameter) out["diameter"] = *result.diameter;
   io::Json solutions = io::Json::array();
   for (const Solution& solution : result.solutions) {
     io::Json s;
@@ -164,6 +165,7 @@ Result parse_result_json(std::string_view text, const std::string& file) {
   if (root.has("eps") && !root.get("eps").is_null()) result.eps = root.number("eps");
   if (root.has("extent")) result.extent = root.number("extent");
   if (root.has("extent_receiver")) result.extent_receiver = static_cast<int>(root.integer("extent_receiver", 1, 1 << 20));
+  if (root.has("diameter")) result.diameter = root.number("diameter");
 
   const io::Json& solutions = root.get("solutions");
   if (!solutions.is_array()) throw InputError(root.where("solutions"), "expected an array of solutions");

@@ -7,6 +7,7 @@
 #include "search/band_test.h"
 #include "search/interval.h"
 
+#include <algorithm>
 #include <vector>
 
 namespace tdoa::search {
@@ -40,6 +41,23 @@ bool certainly_outside_extent(const ReceiverBox& box, double extent) {
   auto gap = [](double lo, double hi) { return lo > 0 ? Interval(lo) : (hi < 0 ? -Interval(hi) : Interval(0)); };
   const Interval gx = gap(box.x_lo, box.x_hi), gy = gap(box.y_lo, box.y_hi);
   return (gx * gx + gy * gy).inf() > (Interval(extent) * extent).sup();
+}
+
+bool certainly_apart(const ReceiverBox& a, const ReceiverBox& b, double distance) {
+  // As above: most pairs are clearly close enough, decided in double.
+  const double dx = std::max({a.x_lo - b.x_hi, b.x_lo - a.x_hi, 0.0});
+  const double dy = std::max({a.y_lo - b.y_hi, b.y_lo - a.y_hi, 0.0});
+  if (dx * dx + dy * dy < distance * distance * (1 - 1e-12)) return false;
+  CGAL::Protect_FPU_rounding<true> protect;
+  // The least gap per axis, in intervals (a difference of doubles rounds either way).
+  auto gap = [](double a_lo, double a_hi, double b_lo, double b_hi) {
+    const Interval forward = Interval(a_lo) - b_hi, backward = Interval(b_lo) - a_hi;
+    if (forward.inf() > 0) return forward;
+    if (backward.inf() > 0) return backward;
+    return Interval(0);
+  };
+  const Interval gx = gap(a.x_lo, a.x_hi, b.x_lo, b.x_hi), gy = gap(a.y_lo, a.y_hi, b.y_lo, b.y_hi);
+  return (gx * gx + gy * gy).inf() > (Interval(distance) * distance).sup();
 }
 
 namespace {

@@ -75,12 +75,14 @@ struct Member {
   NT d;                       // range c * t
   NT tau;                     // c * eps
   NT radius;                  // of the box around its centre
+  // Sources lie within this distance of the receiver (the scene's diameter), or any distance.
+  double reach = std::numeric_limits<double>::infinity();
 };
 
 // Whether no emission time fits for any source in the box [x_lo, x_hi] x [y_lo, y_hi]: with the
 // distances between that box and each receiver's box bounded below and above, the latest
 // earliest emission max_i (d_i - tau - far_i) exceeds the earliest latest one min_i (d_i + tau -
-// near_i).
+// near_i). With a reach, the distances lie in [near_i, min(far_i, reach)], which must not be empty.
 template <class Ops, class NT, class Members>
 bool spread_is_empty(const Members& members, int count, double x_lo, double x_hi, double y_lo, double y_hi) {
   // Compared in NT, so that exact arithmetic decides what rounding to doubles would not.
@@ -92,7 +94,11 @@ bool spread_is_empty(const Members& members, int count, double x_lo, double x_hi
     const NT fx = Ops::max(m.x_hi - x_lo, NT(x_hi) - m.x_lo);
     const NT fy = Ops::max(m.y_hi - y_lo, NT(y_hi) - m.y_lo);
     const NT nearest = Ops::sqrt(gx * gx + gy * gy);
-    const NT farthest = Ops::sqrt(fx * fx + fy * fy);
+    NT farthest = Ops::sqrt(fx * fx + fy * fy);
+    if (m.reach < kInfinity) {
+      if (Ops::certainly_less(Ops::from(m.reach), nearest)) return true;
+      farthest = Ops::min(farthest, Ops::from(m.reach));
+    }
     const NT lower = m.d - m.tau - farthest, upper = m.d + m.tau - nearest;
     latest_lower = i == 0 ? lower : Ops::max(latest_lower, lower);
     earliest_upper = i == 0 ? upper : Ops::min(earliest_upper, upper);

@@ -65,6 +65,7 @@ class BandReceiverSide : public Side {
     problem_.sample_rate = instance.sample_rate;
     problem_.eps = eps;
     problem_.extent = extent;
+    problem_.diameter = options.diameter;
     problem_.speed_per_unit = instance.speed_per_time_unit();
     for (int j = 0; j < instance.num_signals(); ++j) {
       SignalData signal;
@@ -139,8 +140,21 @@ BandCellTest::BandCellTest(const BandReceiverSide& side) : side_(side), tester_(
 
 bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
   side_.receiver_boxes(cell.lo, cell.hi, &boxes_);
+  const BandProblem& problem = side_.problem();
   for (int i = 1; i < side_.n(); ++i) {
-    if (certainly_outside_extent(boxes_[static_cast<std::size_t>(i)], side_.problem().extent)) return false;
+    if (certainly_outside_extent(boxes_[static_cast<std::size_t>(i)], problem.extent)) return false;
+  }
+  if (problem.diameter < problem.extent) {  // no two receivers farther apart than the diameter
+    for (int i = 1; i < side_.n(); ++i) {
+      if (certainly_outside_extent(boxes_[static_cast<std::size_t>(i)], problem.diameter)) return false;
+    }
+  }
+  if (problem.diameter < kernel::kInfinity) {
+    for (std::size_t i = 1; i < boxes_.size(); ++i) {
+      for (std::size_t k = i + 1; k < boxes_.size(); ++k) {
+        if (certainly_apart(boxes_[i], boxes_[k], problem.diameter)) return false;
+      }
+    }
   }
   const std::vector<SignalData>& signals = side_.signals();
   const bool smears = side_.smears();

@@ -51,7 +51,7 @@ KernelSignal<typename Ops::NT> kernel_signal(const BandProblem& problem, const S
   for (std::size_t k = 0; k < signal.heard.size(); ++k) {
     const ReceiverBox& box = box_of(signal.heard[k]);
     result.members.push_back({NT(box.cx), NT(box.cy), NT(box.x_lo), NT(box.x_hi), NT(box.y_lo), NT(box.y_hi),
-                              c * NT(signal.time[k]), eps_len, radius(box)});
+                              c * NT(signal.time[k]), eps_len, radius(box), problem.diameter});
   }
   result.bands.reserve(static_cast<std::size_t>(result.count));
   for (int k = 0; k < result.count; ++k) {
@@ -71,6 +71,9 @@ KernelSignal<typename Ops::NT> kernel_signal(const BandProblem& problem, const S
   if (signal.heard[0] != 0) {
     const NT focus_distance = Ops::sqrt(NT(focus.cx) * NT(focus.cx) + NT(focus.cy) * NT(focus.cy));
     result.rho_max = Ops::upper(NT(problem.extent) + focus_distance + focus_radius);
+  }
+  if (problem.diameter < kernel::kInfinity) {  // sources within the diameter of the focus too
+    result.rho_max = std::min(result.rho_max, Ops::upper(NT(problem.diameter) + focus_radius));
   }
   return result;
 }

@@ -27,12 +27,14 @@ using kernel::DoubleOps;
 
 using kernel::Member;
 
-// Every heard receiver with its range and tolerance; the focus first.
-void make_members(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len,
+// Every heard receiver with its range and tolerance; the focus first. Sources lie within `reach`
+// of every receiver (the diameter, or infinity).
+void make_members(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len, double reach,
                   Member<double>* members) {
   for (std::size_t k = 0; k < signal.heard.size(); ++k) {
     const ReceiverBox& box = boxes[static_cast<std::size_t>(signal.heard[k])];
-    members[k] = {box.cx, box.cy, box.x_lo, box.x_hi, box.y_lo, box.y_hi, signal.range[k], eps_len, box.radius};
+    members[k] = {box.cx,          box.cy,  box.x_lo,  box.x_hi,  box.y_lo, box.y_hi,
+                  signal.range[k], eps_len, box.radius, reach};
   }
 }
 
@@ -56,11 +58,13 @@ int make_bands(const SignalData& signal, const std::vector<ReceiverBox>& boxes, 
   return count;
 }
 
-double rho_max_of(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double extent) {
-  // Sources lie within `extent` of receiver 1 (the origin), so |S - F| <= extent + |F|.
+double rho_max_of(const SignalData& signal, const std::vector<ReceiverBox>& boxes, const BandProblem& problem) {
+  // Sources lie within the extent of receiver 1 (the origin), so |S - F| <= extent + |F|, and
+  // within the diameter of the focus's receiver.
   const ReceiverBox& focus = boxes[static_cast<std::size_t>(signal.heard[0])];
-  if (signal.heard[0] == 0) return extent;
-  return extent + std::sqrt(focus.cx * focus.cx + focus.cy * focus.cy) + focus.radius;
+  const double by_diameter = problem.diameter + focus.radius;
+  if (signal.heard[0] == 0) return std::min(problem.extent, by_diameter);
+  return std::min(problem.extent + std::sqrt(focus.cx * focus.cx + focus.cy * focus.cy) + focus.radius, by_diameter);
 }
 
 // The least and greatest distance from (x, y) to the box [x_lo, x_hi] x [y_lo, y_hi].
@@ -88,6 +92,8 @@ bool point_explains(int count, const Member<double>* members, double x, double y
     } else {
       box_reach(r.x_lo, r.x_hi, r.y_lo, r.y_hi, x, y, &near, &far);
     }
+    if (near > r.reach) return false;
+    far = std::min(far, r.reach);
     latest = std::max(latest, r.d - r.tau - far);
     earliest = std::min(earliest, r.d + r.tau - near);
     if (latest > earliest) return false;
@@ -97,13 +103,15 @@ bool point_explains(int count, const Member<double>* members, double x, double y
 
 // point_explains(..., central = false) straight from the boxes, without making members: the
 // exact condition at a source inherited from the parent cell, the test's most frequent question.
-bool boxes_explain(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len, double x,
-                   double y) {
+bool boxes_explain(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len, double reach,
+                   double x, double y) {
   double latest = -kernel::kInfinity, earliest = kernel::kInfinity;
   for (std::size_t k = 0; k < signal.heard.size(); ++k) {
     const ReceiverBox& r = boxes[static_cast<std::size_t>(signal.heard[k])];
     double near, far;
     box_reach(r.x_lo, r.x_hi, r.y_lo, r.y_hi, x, y, &near, &far);
+    if (near > reach) return false;
+    far = std::min(far, reach);
     latest = std::max(latest, signal.range[k] - eps_len - far);
     earliest = std::min(earliest, signal.range[k] + eps_len - near);
     if (latest > earliest) return false;
@@ -112,26 +120,38 @@ bool boxes_explain(const SignalData& signal, const std::vector<ReceiverBox>& box
 }
 
 // How far the source (x, y) is from explaining the signal with the exact condition: the latest
-// earliest emission less the earliest latest one (at most 0: it explains it), and the gradient of
-// that difference in (x, y) (from the two receivers that set it; zero where it is not smooth).
-double emission_gap(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len, double x,
-                    double y, double* gx, double* gy) {
-  double latest = -kernel::kInfinity, earliest = kernel::kInfinity;
-  double late_x = 0, late_y = 0, early_x = 0, early_y = 0;  // gradients of the two bounds
+// earliest emission less the earliest latest one, or where larger how far the source is beyond
+// `reach` of a receiver's box (at most 0: it explains it), and the gradient of that in (x, y)
+// (from the receivers that set it; zero where it is not smooth).
+double emission_gap(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len, double reach,
+                    double x, double y, double* gx, double* gy) {
+  double latest = -kernel::kInfinity, earliest = kernel::kInfinity, beyond = -kernel::kInfinity;
+  double late_x = 0, late_y = 0, early_x = 0, early_y = 0, beyond_x = 0, beyond_y = 0;  // gradients
   for (std::size_t k = 0; k < signal.heard.size(); ++k) {
     const ReceiverBox& r = boxes[static_cast<std::size_t>(signal.heard[k])];
     double nx, ny, fx, fy;
     kernel::box_offsets(r.x_lo, r.x_hi, r.y_lo, r.y_hi, x, y, &nx, &ny, &fx, &fy);
-    const double far = std::sqrt(fx * fx + fy * fy), near = std::sqrt(nx * nx + ny * ny);
+    double far = std::sqrt(fx * fx + fy * fy);
+    const double near = std::sqrt(nx * nx + ny * ny);
+    const bool capped = far > reach;  // then the bound no longer moves with the source
+    if (capped) far = reach;
     const double lower = signal.range[k] - eps_len - far, upper = signal.range[k] + eps_len - near;
     if (lower > latest) {
       latest = lower;
-      late_x = far > 0 ? -fx / far : 0, late_y = far > 0 ? -fy / far : 0;
+      late_x = far > 0 && !capped ? -fx / far : 0, late_y = far > 0 && !capped ? -fy / far : 0;
     }
     if (upper < earliest) {
       earliest = upper;
       early_x = near > 0 ? -nx / near : 0, early_y = near > 0 ? -ny / near : 0;
     }
+    if (near - reach > beyond) {
+      beyond = near - reach;
+      beyond_x = near > 0 ? nx / near : 0, beyond_y = near > 0 ? ny / near : 0;
+    }
+  }
+  if (beyond > 0 && beyond > latest - earliest) {
+    *gx = beyond_x, *gy = beyond_y;
+    return beyond;
   }
   *gx = late_x - early_x, *gy = late_y - early_y;
   return latest - earliest;
@@ -141,11 +161,11 @@ double emission_gap(const SignalData& signal, const std::vector<ReceiverBox>& bo
 // into the tolerance; true, with (x, y) there, as soon as a point within the extent explains the
 // signal. A gap of at most 0 is the exact condition of boxes_explain (same distances; the sign of
 // a difference of doubles is exact), so each point is evaluated once.
-bool mend(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len, double extent2, double* x,
-          double* y) {
+bool mend(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len, double reach,
+          double extent2, double* x, double* y) {
   for (int step = 0;; ++step) {
     double gx, gy;
-    const double gap = emission_gap(signal, boxes, eps_len, *x, *y, &gx, &gy);
+    const double gap = emission_gap(signal, boxes, eps_len, reach, *x, *y, &gx, &gy);
     if (step > 0 && gap <= 0) return *x * *x + *y * *y <= extent2;
     const double norm2 = gx * gx + gy * gy;
     if (step == kMendSteps || !(gap > 0) || !(norm2 > 1e-12)) return false;
@@ -220,8 +240,8 @@ int BandTester::prepare(const SignalData& signal, const std::vector<ReceiverBox>
   const std::size_t heard = signal.heard.size();
   if (bands_.size() < heard) bands_.resize(heard), members_.resize(heard);
   const double eps_len = problem_.speed_per_unit * problem_.eps;
-  make_members(signal, boxes, eps_len, members_.data());
-  *rho_max = rho_max_of(signal, boxes, problem_.extent);
+  make_members(signal, boxes, eps_len, problem_.diameter, members_.data());
+  *rho_max = rho_max_of(signal, boxes, problem_);
   return make_bands(signal, boxes, eps_len, bands_.data());
 }
 
@@ -239,14 +259,14 @@ Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverB
   const double eps_len = problem_.speed_per_unit * problem_.eps;
   const double extent2 = problem_.extent * problem_.extent;
   if (point && point[0] * point[0] + point[1] * point[1] <= extent2) {
-    if (boxes_explain(signal, boxes, eps_len, point[0], point[1])) {
+    if (boxes_explain(signal, boxes, eps_len, problem_.diameter, point[0], point[1])) {
       last_x_ = point[0], last_y_ = point[1];
       return Verdict::kFeasible;
     }
     // A few Newton steps on the emission gap usually bring the parent's source back into the
     // child's tolerance, which spares the search of directions.
     double x = point[0], y = point[1];
-    if (mend(signal, boxes, eps_len, extent2, &x, &y)) {
+    if (mend(signal, boxes, eps_len, problem_.diameter, extent2, &x, &y)) {
       last_x_ = x, last_y_ = y;
       return Verdict::kFeasible;
     }
@@ -254,8 +274,8 @@ Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverB
   const int count = static_cast<int>(signal.heard.size()) - 1;
   if (members_.size() < signal.heard.size()) bands_.resize(signal.heard.size()), members_.resize(signal.heard.size());
   Member<double>* m = members_.data();
-  make_members(signal, boxes, eps_len, m);
-  const double rho_max = rho_max_of(signal, boxes, problem_.extent);
+  make_members(signal, boxes, eps_len, problem_.diameter, m);
+  const double rho_max = rho_max_of(signal, boxes, problem_);
   make_bands(signal, boxes, eps_len, bands_.data());
   Band<double>* b = bands_.data();
 
@@ -367,8 +387,8 @@ bool BandTester::source_along(const SignalData& signal, const std::vector<Receiv
   std::vector<Member<double>> members(signal.heard.size());
   const double eps_len = problem_.speed_per_unit * problem_.eps;
   const int count = make_bands(signal, boxes, eps_len, bands.data());
-  make_members(signal, boxes, eps_len, members.data());
-  return feasible_point(bands.data(), count, members.data(), t, rho_max_of(signal, boxes, problem_.extent), x, y,
+  make_members(signal, boxes, eps_len, problem_.diameter, members.data());
+  return feasible_point(bands.data(), count, members.data(), t, rho_max_of(signal, boxes, problem_), x, y,
                         /*central=*/true);
 }
 

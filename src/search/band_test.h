@@ -25,6 +25,8 @@ struct BandProblem {
   double sample_rate = 0;
   double eps = 0;                     // time units
   double extent = 1;                  // sources lie within this distance of receiver 1
+  // Sources lie within this distance of every receiver (the scene's diameter), or any distance.
+  double diameter = std::numeric_limits<double>::infinity();
   double speed_per_unit = 1;          // double approximation of speed per time unit
   // Certificates the intervals cannot decide are decided in exact arithmetic (band_exact.h);
   // false keeps such boxes instead (for tests that compare the two).
@@ -126,6 +128,9 @@ class BandTester {
 
 // Certified: true only if receiver box `box` has no point within `extent` of the origin.
 bool certainly_outside_extent(const ReceiverBox& box, double extent);
+
+// Certified: true only if no point of box `a` is within `distance` of a point of box `b`.
+bool certainly_apart(const ReceiverBox& a, const ReceiverBox& b, double distance);
 
 // The tightest rigorous radius of a box around a centre (interval arithmetic, rounded up).
 double certified_radius(double x_lo, double x_hi, double y_lo, double y_hi, double cx, double cy);

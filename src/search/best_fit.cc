@@ -75,7 +75,8 @@ BestFitResult fit_eps(const Instance& instance, const BestFitOptions& options) {
   if (!(start > 0)) start = 1e-9;
   const std::optional<double> fixed_width = options.search.width;
   const double c = instance.speed_per_time_unit();
-  const double extent = options.search.extent.value_or(instance.extent.value_or(0.0));
+  const double extent = options.search.extent.value_or(
+      instance.extent.value_or(options.search.diameter.value_or(instance.diameter.value_or(0.0))));
   // max_seconds bounds the whole bracketing; a search may use `share` of what is left.
   const double budget = options.search.max_seconds;
   auto left = [&] { return budget - std::chrono::duration<double>(Clock::now() - started).count(); };

@@ -1,9 +1,10 @@
 // Which receiver the receiver search puts at the gauge origin. The gauge (origin, positive x-axis,
 // upper half plane) may be fixed on any three receivers, and which ones changed the search's time
 // up to 3.4 times on the paper's protocol instances without their extent, mostly ill-conditioned
-// ones (two receivers close together; docs/SEARCH.md, "Receiver order"). With the default extent,
-// the default strategy of the TDOA receiver side searches in the order choose_receiver_order
-// gives and moves its result back to the instance's receiver order.
+// ones (two receivers close together; docs/SEARCH.md, "Receiver order"). With the default extent
+// or a diameter (both about every receiver), the default strategy of the TDOA receiver side
+// searches in the order choose_receiver_order gives and moves its result back to the instance's
+// receiver order.
 #pragma once
 
 #include <tdoa/instance.h>

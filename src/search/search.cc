@@ -76,13 +76,31 @@ std::unique_ptr<search::Side> make_side(const Instance& instance, SearchSide sid
   return search::make_band_receiver_side(instance, eps, extent, band);
 }
 
+// The extent the search uses, and whether it is about receiver 1 only (a given extent) or about
+// every point (the diameter, or the default): only then may the gauge origin be another receiver.
+struct ExtentChoice {
+  double value = 0;
+  bool about_receiver_1 = false, from_diameter = false, defaulted = false;
+  double diameter = std::numeric_limits<double>::infinity();  // given or not, it bounds every distance
+};
+
+ExtentChoice choose_extent(const Instance& instance, const SearchOptions& options) {
+  const std::optional<double> extent = options.extent ? options.extent : instance.extent;
+  const std::optional<double> diameter = options.diameter ? options.diameter : instance.diameter;
+  // A diameter D puts every point within D of every receiver, receiver 1 included; an extent
+  // below it says more, but only about receiver 1.
+  const double bound = diameter ? *diameter : std::numeric_limits<double>::infinity();
+  if (extent && (!diameter || *extent < *diameter)) return {*extent, true, false, false, bound};
+  if (diameter) return {*diameter, false, true, false, bound};
+  return {default_extent(instance), false, false, true, bound};
+}
+
 // Whether the search reorders the receivers (receiver_order.h): the default strategy's TDOA
-// receiver side, unless told not to, and only when the extent is its default. The extent bounds
-// distances from the receiver at the gauge origin, where the band test is tightest; a given
-// extent is about receiver 1, so it keeps the instance's order.
+// receiver side, unless told not to, and only when the extent is about every point. The extent
+// bounds distances from the receiver at the gauge origin, where the band test is tightest.
 bool reorders(const Instance& instance, SearchSide side, const SearchOptions& options) {
   return options.reorder && options.strategy == SearchStrategy::kDefault && side == SearchSide::kReceivers &&
-         instance.mode == Mode::kTdoa && !options.extent && !instance.extent;
+         instance.mode == Mode::kTdoa && !choose_extent(instance, options).about_receiver_1;
 }
 
 // A cluster with its solution boxes.
@@ -306,21 +324,19 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   const Instance& instance = shift.instance;
   result.eps = options.eps ? *options.eps : *instance.eps;
   const double c = instance.speed_per_time_unit();
-  if (options.extent) {
-    result.extent = *options.extent;
-  } else if (instance.extent) {
-    result.extent = *instance.extent;
-  } else {
-    result.extent = default_extent(instance);
-    result.extent_defaulted = true;
-  }
+  const ExtentChoice extent = choose_extent(instance, options);
+  result.extent = extent.value;
+  result.extent_defaulted = extent.defaulted;
+  result.extent_from_diameter = extent.from_diameter;
+  if (extent.diameter < std::numeric_limits<double>::infinity()) result.diameter = extent.diameter;
   result.width = options.width ? *options.width : std::max(c * result.eps, 1e-4 * result.extent);
   result.degrees_of_freedom = degrees_of_freedom(instance);
   result.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 
   const bool by_default = options.strategy == SearchStrategy::kDefault;
   const std::unique_ptr<search::Side> side = make_side(instance, result.side, result.eps, result.extent,
-                                                       {by_default && options.narrow, by_default && options.smear});
+                                                       {by_default && options.narrow, by_default && options.smear,
+                                                        extent.diameter});
   result.variables = reordered ? search::ordered_variable_names(order) : side->variables();
 
   search::Exploration exploration = search::explore(
@@ -348,7 +364,9 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
     result.message = "stopped by a limit: " + std::to_string(result.open.size()) + " cells still open";
   } else if (result.clusters.empty()) {
     result.status = SearchStatus::kInfeasible;
-    result.message = "proven: no configuration within the extent explains the data at this eps";
+    result.message = std::string("proven: no configuration within the extent") +
+                     (result.diameter ? " and diameter" : "") +
+                     " explains the data at this eps";
   } else if (result.clusters.size() == 1 && result.degrees_of_freedom <= 0) {
     result.status = SearchStatus::kUnique;
     result.message = "one cluster";
@@ -480,6 +498,7 @@ std::string SearchOptions::validate(const Instance& instance) const {
   const double e = eps ? *eps : *instance.eps;
   if (!(e >= 0) || !std::isfinite(e)) return "eps must be finite and not negative";
   if (extent && !(*extent > 0 && std::isfinite(*extent))) return "extent must be positive";
+  if (diameter && !(*diameter > 0 && std::isfinite(*diameter))) return "diameter must be positive";
   if (width && !(*width > 0 && std::isfinite(*width))) return "width must be positive";
   if (threads < 0) return "threads must not be negative";
   if (!(max_seconds > 0)) return "max_seconds must be positive";

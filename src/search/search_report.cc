@@ -28,13 +28,17 @@ std::string SearchResult::brief_report() const {
   if (reordered() && receiver_order.size() >= 3) {
     const auto label = [this](std::size_t k) { return std::to_string(receiver_order[k] + 1); };
     report += "  boxes in the gauge of receiver " + label(0) + " at the origin, " + label(1) + " on the x-axis, " +
-              label(2) + " above it, the default extent from receiver " + label(0) +
+              label(2) + " above it, the " + (extent_from_diameter ? "diameter as extent" : "default extent") +
+              " from receiver " + label(0) +
               " (chosen for speed; --keep-order: 1, 2, 3); configurations with receiver 1 at the origin\n";
   }
   report += "  " + std::to_string(clusters.size()) + " cluster(s), " + std::to_string(nodes) + " nodes in " +
             figure(seconds) + " s on " + std::to_string(threads) + " thread(s)\n";
   report += "  eps " + figure(eps) + ", extent " + figure(extent) +
-            (extent_defaulted ? " (default: 4 x the largest time difference; set --extent)" : "") +
+            (extent_defaulted ? " (default: 4 x the largest time difference; set --diameter or --extent)"
+             : extent_from_diameter ? " (the diameter)"
+             : diameter             ? ", diameter " + figure(*diameter)
+                                    : "") +
             ", width " + figure(width) + "\n";
   if (uncertified > 0) {
     report += "  " + std::to_string(uncertified) +
@@ -54,6 +58,7 @@ Result SearchResult::to_result(const Instance& instance) const {
   result.eps = eps;
   result.extent = extent;
   result.extent_receiver = receiver_order.empty() ? 1 : receiver_order[0] + 1;
+  result.diameter = diameter;
   result.box_variables = variables;
   for (const SearchCluster& cluster : clusters) result.solutions.push_back(cluster.representative);
   if (best_so_far) result.solutions.push_back(*best_so_far);

@@ -8,6 +8,7 @@
 #include <tdoa/configuration.h>
 #include <tdoa/instance.h>
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -38,6 +39,8 @@ class Side {
 struct BandSideOptions {
   bool narrow = false;
   bool smear = false;
+  // Every two points (receivers, sources) lie within this distance of each other, or any.
+  double diameter = std::numeric_limits<double>::infinity();
 };
 
 // TDOA receivers, tested signal by signal with hyperbolic bands around a focus.

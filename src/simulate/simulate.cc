@@ -25,7 +25,8 @@ struct Layout {
   int receiver_dim = 0, sender_dim = 0;  // low-dimension setup only
   int receivers = 0, signals = 0;
   double speed = 1.0;
-  double extent = 0.0;  // a priori bound, from the setup, not from the drawn points
+  double extent = 0.0;    // a priori bounds, from the setup, not from the drawn points
+  double diameter = 0.0;  // 0: none stated
 };
 
 Layout layout_of(const SimulationOptions& o) {
@@ -33,6 +34,7 @@ Layout layout_of(const SimulationOptions& o) {
   switch (o.setup) {
     case Setup::kUnitDisc:
       l.dim = o.dim ? o.dim : 2, l.receivers = 4, l.signals = 20, l.extent = 2.0;
+      l.diameter = 2.0;  // the unit disc (ball)
       break;
     case Setup::kLowDimension: {
       l.receiver_dim = o.receiver_dim ? o.receiver_dim : (o.sender_dim ? o.sender_dim + 1 : 2);
@@ -40,6 +42,7 @@ Layout layout_of(const SimulationOptions& o) {
       if (o.receiver_dim && !o.sender_dim && o.receiver_dim == 3) l.sender_dim = 2;
       l.dim = std::max(l.receiver_dim, l.sender_dim);
       l.receivers = 6, l.signals = 6, l.extent = std::sqrt(static_cast<double>(l.dim));
+      l.diameter = l.extent;  // the unit cube's diagonal
       break;
     }
     case Setup::kFarField:
@@ -49,6 +52,7 @@ Layout layout_of(const SimulationOptions& o) {
     case Setup::kRoom:
       l.dim = o.dim ? o.dim : 3, l.receivers = 6, l.signals = 12, l.speed = 343.0;
       l.extent = l.dim == 3 ? std::sqrt(8.0 * 8 + 6 * 6 + 3 * 3) : std::sqrt(8.0 * 8 + 6 * 6);
+      l.diameter = l.extent;  // the room's diagonal
       break;
   }
   if (o.receivers) l.receivers = o.receivers;
@@ -184,6 +188,7 @@ Simulation simulate(const SimulationOptions& options) {
   instance.speed = layout.speed;
   instance.dim = dim;
   instance.extent = layout.extent;
+  if (layout.diameter > 0) instance.diameter = layout.diameter;
   instance.mode = options.toa ? Mode::kToa : Mode::kTdoa;
   if (options.setup == Setup::kLowDimension) {
     instance.receiver_dim = layout.receiver_dim;

@@ -112,16 +112,24 @@ expect 0 "^UNIQUE: one cluster; 4 unverified cluster.s. searched again down to w
   "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q --keep-order
 expect 0 "^AMBIGUOUS: 5 cluster.s.; 4 representative.s. not verified" -- \
   "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q --no-resolve --keep-order
-# Without an extent (the default extent) receiver 3 goes to the origin (receivers 2 and 3 are
-# closest); the receivers are still reported with receiver 1 at the origin. A given extent is
-# about receiver 1: the instance's order.
-grep -v '^# extent' "$work/m5.csv" >"$work/m5-free.csv"
-expect 0 "boxes in the gauge of receiver 3 at the origin, 1 on the x-axis, 2 above it, the default extent from receiver 3" -- \
-  "$tdoa" solve "$work/m5-free.csv" --eps 1e-9 --width 1e-3 -q -o "$work/m5.solved.json"
+# With the file's diameter (every point within 2 of every other) receiver 3 goes to the origin
+# (receivers 2 and 3 are closest) and the extent is measured from it; the receivers are still
+# reported with receiver 1 at the origin. Without extent and diameter the default extent is
+# measured from it too; an extent alone is about receiver 1: the instance's order.
+expect 0 "boxes in the gauge of receiver 3 at the origin, 1 on the x-axis, 2 above it, the diameter as extent from receiver 3" -- \
+  "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 -q -o "$work/m5.solved.json"
+expect 0 "extent 2 .the diameter." -- "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 -q
 expect 0 "^PASS" -- "$tdoa" verify "$work/m5.csv" "$work/m5.solved.json" --eps 1e-9
 expect 0 '"extent_receiver": 3' -- cat "$work/m5.solved.json"
 expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/m5.solved.json" "$work/m5.truth.json" --max-error 1e-6
-if "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 -q --max-nodes 1 2>&1 | grep -q "gauge of receiver"; then
+grep -v -e '^# extent' -e '^# diameter' "$work/m5.csv" >"$work/m5-free.csv"
+expect 0 "boxes in the gauge of receiver 3 at the origin, 1 on the x-axis, 2 above it, the default extent from receiver 3" -- \
+  "$tdoa" solve "$work/m5-free.csv" --eps 1e-9 --width 1e-3 -q
+expect 5 "the diameter as extent from receiver 3" -- \
+  "$tdoa" solve "$work/m5-free.csv" --eps 1e-9 --width 1e-3 --diameter 2 -q --max-nodes 1
+expect 2 "diameter" -- "$tdoa" solve "$work/m5-free.csv" --diameter -1
+grep -v '^# diameter' "$work/m5.csv" >"$work/m5-extent.csv"
+if "$tdoa" solve "$work/m5-extent.csv" --eps 1e-9 --width 1e-3 -q --max-nodes 1 2>&1 | grep -q "gauge of receiver"; then
   echo "FAIL: a search with the file's extent reordered the receivers"
   failed=$((failed + 1))
 else
