@@ -633,6 +633,26 @@ TEST(ReceiverSearch, GapsBelowTheWidthDoNotSplitASolution) {
   }
 }
 
+// The paper strategy's node counts on a fixed instance do not change: at 1 and 2 threads, with or
+// without the setup's diameter (Algorithm 1 knows none), and as docs/bench/precision.csv
+// recorded them for delta = 8 (width 2^(1/2 - 8)) on this instance.
+TEST(ReceiverSearch, PaperStrategyNodeCountsAreStable) {
+  Simulation s = twenty_signals(1);
+  SearchOptions search = exact_search(std::sqrt(2.0) / 256);
+  search.extent.reset();
+  search.strategy = SearchStrategy::kPaper;
+  search.threads = 1;
+  const SearchResult one = search_receivers(s.instance, search);
+  search.threads = 2;
+  const SearchResult two = search_receivers(s.instance, search);
+  s.instance.diameter.reset();
+  const SearchResult without = search_receivers(s.instance, search);
+  EXPECT_EQ(one.nodes, 28001);
+  EXPECT_EQ(two.nodes, one.nodes);
+  EXPECT_EQ(without.nodes, one.nodes);
+  EXPECT_EQ(one.status, SearchStatus::kUnique);
+}
+
 // The protocol's instance with m signals, run `run` (4 receivers in the unit disc, exact times).
 Simulation protocol_instance(int m, int run) {
   SimulationOptions options;

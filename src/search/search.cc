@@ -333,10 +333,13 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   result.degrees_of_freedom = degrees_of_freedom(instance);
   result.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 
+  // The paper's Algorithm 1 knows no diameter (its node counts are theirs); leaving the diameter's
+  // bounds out only keeps more, so its claim holds all the same.
   const bool by_default = options.strategy == SearchStrategy::kDefault;
-  const std::unique_ptr<search::Side> side = make_side(instance, result.side, result.eps, result.extent,
-                                                       {by_default && options.narrow, by_default && options.smear,
-                                                        extent.diameter});
+  const std::unique_ptr<search::Side> side =
+      make_side(instance, result.side, result.eps, result.extent,
+                {by_default && options.narrow, by_default && options.smear,
+                 by_default ? extent.diameter : std::numeric_limits<double>::infinity()});
   result.variables = reordered ? search::ordered_variable_names(order) : side->variables();
 
   search::Exploration exploration = search::explore(
