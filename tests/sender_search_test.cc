@@ -52,7 +52,7 @@ bool brute_force_feasible(const std::vector<Ring>& rings, const std::vector<Poin
         const PointBox& p = boxes[static_cast<std::size_t>(ring.point)];
         const double d = std::hypot(x - 0.5 * (p.x_lo + p.x_hi), y - 0.5 * (p.y_lo + p.y_hi));
         const double lo = ring.extent ? 0 : ring.time - problem.eps - p.w_hi;
-        const double hi = ring.extent ? problem.extent : ring.time + problem.eps - p.w_lo;
+        const double hi = ring.extent ? ring.radius : ring.time + problem.eps - p.w_lo;
         fits = fits && d >= lo && d <= hi;
       }
       if (fits) return true;
@@ -81,7 +81,7 @@ TEST(RingTest, NeverPrunesWhatBruteForceExplainsAndCertifiesItsEmpties) {
       const double disturbance = trial % 3 == 0 ? 0.0 : 0.3 * unit(engine);
       rings.push_back({k, std::hypot(qx - x, qy - y) + w + disturbance, false});
     }
-    if (trial % 5 == 0) rings.push_back({0, 0.0, true});  // clipped to the extent around centre 1
+    if (trial % 5 == 0) rings.push_back({0, 0.0, true, problem.extent});  // clipped to the extent around centre 1
     double wx = std::nan(""), wy = wx;
     const Verdict verdict = tester.test(rings, boxes, &wx, &wy);
     if (verdict == Verdict::kEmpty) {
@@ -294,6 +294,30 @@ TEST(SenderSearch, SixReceiversThreeSignalsListsEverySolution) {
     for (const SearchCluster& cluster : result.clusters) verified += cluster.representative.verified ? 1 : 0;
     EXPECT_LE(verified, 150);
     EXPECT_LE(result.clusters.size(), 150u * 1000u);
+  }
+}
+
+// With the setup's diameter (every two points within 2) every receiver is bound to lie within it
+// of every sender and the anchor, and the senders of each other: the search still encloses the
+// truth and needs fewer nodes and boxes than with the extent alone.
+TEST(SenderSearch, DiameterKeepsTheTruthAndPrunesMore) {
+  for (std::uint64_t seed : {1u, 2u}) {
+    Simulation s = unit_disc(6, 3, seed, false);
+    ASSERT_EQ(s.instance.diameter, 2.0);
+    SearchOptions options;
+    options.eps = 1e-9;
+    options.width = 0.3;
+    options.keep_boxes = true;
+    const SearchResult bounded = search_senders(s.instance, options);
+    s.instance.diameter.reset();
+    const SearchResult extent_only = search_senders(s.instance, options);
+    ASSERT_NE(bounded.status, SearchStatus::kIncomplete) << "seed " << seed;
+    EXPECT_EQ(bounded.diameter, 2.0);
+    EXPECT_FALSE(extent_only.diameter);
+    EXPECT_TRUE(encloses(bounded.boxes, search_variables_of(s.instance, bounded, s.truth))) << "seed " << seed;
+    EXPECT_TRUE(encloses(extent_only.boxes, search_variables_of(s.instance, extent_only, s.truth)));
+    EXPECT_LT(bounded.nodes, extent_only.nodes) << "seed " << seed;
+    EXPECT_LT(bounded.boxes.size(), extent_only.boxes.size()) << "seed " << seed;
   }
 }
 

@@ -6,6 +6,7 @@
 #include "search/band_linear.h"
 #include "search/band_test.h"
 #include "search/interval.h"
+#include "search/ring_test.h"
 
 #include <algorithm>
 #include <vector>
@@ -44,20 +45,12 @@ bool certainly_outside_extent(const ReceiverBox& box, double extent) {
 }
 
 bool certainly_apart(const ReceiverBox& a, const ReceiverBox& b, double distance) {
-  // As above: most pairs are clearly close enough, decided in double.
+  // As above: most pairs are clearly close enough, decided in double; the rest as the ring test's.
   const double dx = std::max({a.x_lo - b.x_hi, b.x_lo - a.x_hi, 0.0});
   const double dy = std::max({a.y_lo - b.y_hi, b.y_lo - a.y_hi, 0.0});
   if (dx * dx + dy * dy < distance * distance * (1 - 1e-12)) return false;
-  CGAL::Protect_FPU_rounding<true> protect;
-  // The least gap per axis, in intervals (a difference of doubles rounds either way).
-  auto gap = [](double a_lo, double a_hi, double b_lo, double b_hi) {
-    const Interval forward = Interval(a_lo) - b_hi, backward = Interval(b_lo) - a_hi;
-    if (forward.inf() > 0) return forward;
-    if (backward.inf() > 0) return backward;
-    return Interval(0);
-  };
-  const Interval gx = gap(a.x_lo, a.x_hi, b.x_lo, b.x_hi), gy = gap(a.y_lo, a.y_hi, b.y_lo, b.y_hi);
-  return (gx * gx + gy * gy).inf() > (Interval(distance) * distance).sup();
+  return certainly_apart(PointBox{a.x_lo, a.x_hi, a.y_lo, a.y_hi}, PointBox{b.x_lo, b.x_hi, b.y_lo, b.y_hi},
+                         distance);
 }
 
 namespace {

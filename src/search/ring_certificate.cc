@@ -28,7 +28,7 @@ bool RingTester::certify_last_empty(const std::vector<Ring>& rings, const std::v
   std::vector<double> lo(rings.size()), hi(rings.size());
   for (std::size_t k = 0; k < rings.size(); ++k) {
     if (rings[k].extent) {
-      lo[k] = 0, hi[k] = problem_.extent;
+      lo[k] = 0, hi[k] = rings[k].radius;
       continue;
     }
     const PointBox& p = boxes[static_cast<std::size_t>(rings[k].point)];

@@ -21,7 +21,7 @@ bool exactly_outside(const RingProblem& problem, const std::vector<Ring>& rings,
   std::vector<Exact> lo, hi;
   for (const Ring& ring : rings) {
     if (ring.extent) {
-      lo.emplace_back(0), hi.emplace_back(problem.extent);
+      lo.emplace_back(0), hi.emplace_back(ring.radius);
       continue;
     }
     const PointBox& p = boxes[static_cast<std::size_t>(ring.point)];

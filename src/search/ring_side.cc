@@ -36,7 +36,7 @@ class RingCellTest : public CellTest {
 //     (s.x2, s.x3, s.y3, ..., s.xm, s.ym, [a.x, a.y, w_j for each j the anchor missed]).
 class RingSide : public Side {
  public:
-  RingSide(const Instance& instance, double eps, double extent, bool senders)
+  RingSide(const Instance& instance, double eps, double extent, double diameter, bool senders)
       : senders_(senders), tdoa_(senders && instance.mode == Mode::kTdoa) {
     const int n = instance.num_receivers(), m = instance.num_signals();
     centres_ = senders ? m : n;
@@ -50,6 +50,11 @@ class RingSide : public Side {
     // Everything lies within R of receiver 1. Senders side: receiver 1 is within R of sender 1
     // (the origin), so every point within 2R of it; receivers side: receiver 1 is the origin.
     problem_.bound = senders ? 2 * extent : extent;
+    // With a diameter D every point is within D of every other: of centre 1 (the origin), of the
+    // anchor, and every free point of every centre.
+    problem_.diameter = diameter;
+    problem_.bound = std::min(problem_.bound, diameter);
+    const double reach = std::min(2 * extent, diameter);  // between any two points
     if (tdoa_) {
       int most = -1;
       for (int i = 0; i < n; ++i) {
@@ -73,11 +78,14 @@ class RingSide : public Side {
       // The extent, where it binds a free point: receiver 1 to every sender, every source to
       // receiver 1, every receiver to an anchor that is receiver 1 (centre index m).
       if (senders && f == 0) {
-        for (int p = 0; p < centres_; ++p) rings.push_back({p, 0.0, true});
+        for (int p = 0; p < centres_; ++p) rings.push_back({p, 0.0, true, std::min(extent, diameter)});
       } else if (!senders) {
-        rings.push_back({0, 0.0, true});
+        rings.push_back({0, 0.0, true, std::min(extent, diameter)});
       } else if (anchor_ == 0) {
-        rings.push_back({centres_, 0.0, true});
+        rings.push_back({centres_, 0.0, true, std::min(extent, diameter)});
+      }
+      if (diameter < std::numeric_limits<double>::infinity()) {
+        for (int p = 0; p < centres_ + (tdoa_ ? 1 : 0); ++p) rings.push_back({p, 0.0, true, diameter});
       }
       frees_.push_back(f);
       rings_.push_back(std::move(rings));
@@ -91,7 +99,7 @@ class RingSide : public Side {
       for (int i = 0; i < n; ++i) {
         if (!instance.heard(i, j)) continue;
         const double d = c * instance.times(i, j);
-        lo = std::max(lo, d - 2 * extent - tau);
+        lo = std::max(lo, d - reach - tau);
         hi = std::min(hi, d + tau);
         if (i == 0) lo = std::max(lo, d - extent - tau);
         scale = std::max(scale, std::abs(d) + extent);
@@ -113,8 +121,8 @@ class RingSide : public Side {
     cell.lo[0] = 0;                     // centre 2 on the positive x-axis
     if (centres_ >= 3) cell.lo[2] = 0;  // centre 3 in the upper half plane
     if (tdoa_) {
-      // The anchor: within R of sender 1 if it is receiver 1, else within 2R.
-      const double a = anchor_ == 0 ? problem_.extent : b;
+      // The anchor: within R of sender 1 if it is receiver 1, else within 2R (and D).
+      const double a = anchor_ == 0 ? std::min(problem_.extent, b) : b;
       for (int k = 0; k < 2; ++k) cell.lo.push_back(-a), cell.hi.push_back(a);
     }
     for (std::size_t k = 0; k < w_lo_.size(); ++k) cell.lo.push_back(w_lo_[k]), cell.hi.push_back(w_hi_[k]);
@@ -148,11 +156,20 @@ class RingSide : public Side {
     }
   }
 
-  // Whether a centre box is certainly farther than R from an anchor that is receiver 1.
+  // Whether a centre box is certainly farther than R from an anchor that is receiver 1, or two
+  // of the centres' boxes (the anchor's among them) farther apart than the diameter.
   bool centre_outside_extent(const std::vector<PointBox>& boxes) const {
-    if (!tdoa_ || anchor_ != 0) return false;
-    for (int p = 0; p < centres_; ++p) {
-      if (certainly_apart(boxes[static_cast<std::size_t>(p)], boxes.back(), problem_.extent)) return true;
+    if (tdoa_ && anchor_ == 0) {
+      for (int p = 0; p < centres_; ++p) {
+        if (certainly_apart(boxes[static_cast<std::size_t>(p)], boxes.back(), problem_.extent)) return true;
+      }
+    }
+    if (problem_.diameter < std::numeric_limits<double>::infinity()) {
+      for (std::size_t p = 1; p < boxes.size(); ++p) {
+        for (std::size_t q = p + 1; q < boxes.size(); ++q) {
+          if (certainly_apart(boxes[p], boxes[q], problem_.diameter)) return true;
+        }
+      }
     }
     return false;
   }
@@ -314,12 +331,12 @@ Configuration RingSide::start(const Box& box) const {
 
 }  // namespace
 
-std::unique_ptr<Side> make_ring_sender_side(const Instance& instance, double eps, double extent) {
-  return std::make_unique<RingSide>(instance, eps, extent, /*senders=*/true);
+std::unique_ptr<Side> make_ring_sender_side(const Instance& instance, double eps, double extent, double diameter) {
+  return std::make_unique<RingSide>(instance, eps, extent, diameter, /*senders=*/true);
 }
 
-std::unique_ptr<Side> make_ring_receiver_side(const Instance& instance, double eps, double extent) {
-  return std::make_unique<RingSide>(instance, eps, extent, /*senders=*/false);
+std::unique_ptr<Side> make_ring_receiver_side(const Instance& instance, double eps, double extent, double diameter) {
+  return std::make_unique<RingSide>(instance, eps, extent, diameter, /*senders=*/false);
 }
 
 }  // namespace tdoa::search

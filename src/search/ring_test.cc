@@ -82,7 +82,7 @@ Verdict RingTester::test(const std::vector<Ring>& rings, const std::vector<Point
   for (std::size_t k = 0; k < rings.size(); ++k) {
     const Ring& ring = rings[k];
     if (ring.extent) {
-      lo_[k] = 0, hi_[k] = problem_.extent;
+      lo_[k] = 0, hi_[k] = ring.radius;
       continue;
     }
     const PointBox& p = boxes[static_cast<std::size_t>(ring.point)];

@@ -20,15 +20,16 @@ struct PointBox {
 };
 
 // One constraint on the free point: its distance to searched point `point` lies in
-// [c time - c eps - w_hi, c time + c eps - w_lo], or, for an extent ring, in [0, extent].
+// [c time - c eps - w_hi, c time + c eps - w_lo], or, for an extent ring, in [0, radius].
 struct Ring {
   int point = 0;
   double time = 0;       // time units, as in the instance
   bool extent = false;
+  double radius = 0;     // extent rings: the extent or the diameter
 };
 
-// What the test needs of the instance, fixed for a whole search: the band test's (extent is the
-// radius of extent rings), and the square the free point lies in.
+// What the test needs of the instance, fixed for a whole search: the band test's, and the square
+// the free point lies in.
 struct RingProblem : BandProblem {
   double bound = 1;  // the free point lies in [-bound, bound]^2
 };

@@ -50,8 +50,11 @@ std::unique_ptr<Side> make_band_receiver_side(const Instance& instance, double e
 // Ring sides: the searched points' coordinates (and, for TDOA senders, the emission times) are
 // searched; every other point is tested on its own against annuli. Senders: TDOA or TOA;
 // receivers: TOA only (TDOA receivers use the band side).
-std::unique_ptr<Side> make_ring_sender_side(const Instance& instance, double eps, double extent);
-std::unique_ptr<Side> make_ring_receiver_side(const Instance& instance, double eps, double extent);
+// With a diameter, every point is also within it of every other.
+std::unique_ptr<Side> make_ring_sender_side(const Instance& instance, double eps, double extent,
+                                            double diameter = std::numeric_limits<double>::infinity());
+std::unique_ptr<Side> make_ring_receiver_side(const Instance& instance, double eps, double extent,
+                                              double diameter = std::numeric_limits<double>::infinity());
 
 // The gauge coordinates (p2.x, p3.x, p3.y, p4.x, ...) of planar points given in any frame, after
 // moving point 1 to the origin, point 2 onto the positive x-axis and point 3 into the upper half
