@@ -165,7 +165,7 @@ class RingSide : public Side {
       }
     }
     if (problem_.diameter < std::numeric_limits<double>::infinity()) {
-      for (std::size_t p = 1; p < boxes.size(); ++p) {
+      for (std::size_t p = 0; p < boxes.size(); ++p) {  // centre 1 too: the root is a square
         for (std::size_t q = p + 1; q < boxes.size(); ++q) {
           if (certainly_apart(boxes[p], boxes[q], problem_.diameter)) return true;
         }
