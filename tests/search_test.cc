@@ -270,10 +270,11 @@ TEST(BandTest, NeverPrunesWhatBruteForceExplainsOnWideBoxes) {
   EXPECT_GT(feasible, 20);
 }
 
-// With a diameter, sources lie within it of every receiver: what the test prunes then, no source
-// within the diameter of every receiver box explains (brute force), intervals and exact arithmetic
-// agree on it, and it prunes signals only sources beyond the diameter would explain. Every other
-// signal comes from a source beyond the diameter of some receiver.
+// With a diameter, sources lie within it of every receiver. What the test then prunes, no source
+// within the diameter of every receiver box explains (brute force), and exact arithmetic confirms
+// the intervals' certificate; many of those signals (every other one comes from a source beyond
+// the diameter of some receiver) are feasible without the diameter. A feasible verdict's source
+// lies within the diameter.
 TEST(BandTest, DiameterPrunesOnlyWhatNoSourceWithinItExplains) {
   std::mt19937 engine(17);
   std::uniform_real_distribution<double> unit(-1, 1);
