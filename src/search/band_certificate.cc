@@ -45,10 +45,6 @@ bool certainly_outside_extent(const ReceiverBox& box, double extent) {
 }
 
 bool certainly_apart(const ReceiverBox& a, const ReceiverBox& b, double distance) {
-  // As above: most pairs are clearly close enough, decided in double; the rest as the ring test's.
-  const double dx = std::max({a.x_lo - b.x_hi, b.x_lo - a.x_hi, 0.0});
-  const double dy = std::max({a.y_lo - b.y_hi, b.y_lo - a.y_hi, 0.0});
-  if (dx * dx + dy * dy < distance * distance * (1 - 1e-12)) return false;
   return certainly_apart(PointBox{a.x_lo, a.x_hi, a.y_lo, a.y_hi}, PointBox{b.x_lo, b.x_hi, b.y_lo, b.y_hi},
                          distance);
 }

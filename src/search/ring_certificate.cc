@@ -7,6 +7,7 @@
 #include "search/ring_kernel.h"
 #include "search/ring_test.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -80,6 +81,11 @@ bool RingTester::certify_last_empty_exactly(const std::vector<Ring>& rings, cons
 }
 
 bool certainly_apart(const PointBox& a, const PointBox& b, double distance) {
+  // Most pairs are clearly close enough: decided in double without switching the rounding mode
+  // (the margin far exceeds the few ulps by which the rounded squares can differ from intervals).
+  const double dx = std::max({a.x_lo - b.x_hi, b.x_lo - a.x_hi, 0.0});
+  const double dy = std::max({a.y_lo - b.y_hi, b.y_lo - a.y_hi, 0.0});
+  if (dx * dx + dy * dy < distance * distance * (1 - 1e-12)) return false;
   CGAL::Protect_FPU_rounding<true> protect;
   Interval nearest, farthest;
   kernel::box_distances<IntervalOps, Interval>(a, b, &nearest, &farthest);

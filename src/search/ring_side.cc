@@ -85,7 +85,14 @@ class RingSide : public Side {
         rings.push_back({centres_, 0.0, true, std::min(extent, diameter)});
       }
       if (diameter < std::numeric_limits<double>::infinity()) {
-        for (int p = 0; p < centres_ + (tdoa_ ? 1 : 0); ++p) rings.push_back({p, 0.0, true, diameter});
+        // A TOA time of flight already bounds the distance to its centre by about D (the instance
+        // checks allow 2 eps more): rings [0, D] only where no time was heard, or the emission
+        // times are unknown. Each ring costs every test of the free point.
+        for (int p = 0; p < centres_ + (tdoa_ ? 1 : 0); ++p) {
+          const int i = senders ? f : p, j = senders ? p : f;
+          if (!tdoa_ && p < centres_ && instance.heard(i, j)) continue;
+          rings.push_back({p, 0.0, true, diameter});
+        }
       }
       frees_.push_back(f);
       rings_.push_back(std::move(rings));
