@@ -53,8 +53,10 @@ std::vector<Box> random_boxes(std::mt19937_64& random, int count, int dims) {
 
 TEST(ConnectedBoxes, MatchesAllPairsOnCrowdedBoxesOfManySizes) {
   std::mt19937_64 random(3);
-  for (const int dims : {1, 2, 5, 9}) {  // 9: the sweep instead of the grid
-    for (const double tolerance : {0.0, 1e-3, 2e-2}) {
+  // 9 and 12: only seven coordinates are bucketed; a tolerance of 0.1, wider than every box, puts
+  // most boxes in few buckets and lets whole buckets join (the in-bucket shortcut).
+  for (const int dims : {1, 2, 5, 9, 12}) {
+    for (const double tolerance : {0.0, 1e-3, 2e-2, 0.1}) {
       const std::vector<Box> boxes = random_boxes(random, 400, dims);
       const std::vector<std::vector<int>> groups = connected_boxes(boxes, tolerance);
       const std::vector<int> label = all_pairs_components(boxes, tolerance);

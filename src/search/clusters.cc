@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <unordered_map>
 
@@ -40,7 +41,10 @@ std::uint64_t bucket_hash(const std::int64_t* key, int dims) {
 
 // Boxes are bucketed on a grid whose cells are at least as wide as any box in each coordinate,
 // so a box can touch only boxes in its own or an adjacent bucket: 3^d lookups per bucket instead of
-// comparing all pairs. Above kMaxGridDims coordinates a sweep along the widest coordinate is used.
+// comparing all pairs. Above kMaxGridDims coordinates only the kMaxGridDims in which the boxes
+// spread over the most cells are bucketed (a box still touches only boxes in adjacent buckets of
+// those); the sweep along one coordinate used before compared most pairs of a cluster that is wide
+// in cells, which took seconds per call on 30,000 boxes of the 9-dimensional sender side.
 constexpr int kMaxGridDims = 7;
 
 std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, double tolerance) {
@@ -48,16 +52,26 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
   std::vector<int> parent(static_cast<std::size_t>(count));
   std::iota(parent.begin(), parent.end(), 0);
   if (count == 0) return {};
-  const int dims = static_cast<int>(boxes[0].lower.size());
-  Eigen::VectorXd cell = Eigen::VectorXd::Zero(dims), origin = boxes[0].lower;
+  const int all_dims = static_cast<int>(boxes[0].lower.size());
+  Eigen::VectorXd cell = Eigen::VectorXd::Zero(all_dims), origin = boxes[0].lower, top = boxes[0].upper;
   for (const Box& box : boxes) {
     cell = cell.cwiseMax(box.upper - box.lower);
     origin = origin.cwiseMin(box.lower);
+    top = top.cwiseMax(box.upper);
   }
   cell.array() += 2 * tolerance;
-  cell = cell.cwiseMax(Eigen::VectorXd::Constant(dims, 1e-300));
+  cell = cell.cwiseMax(Eigen::VectorXd::Constant(all_dims, 1e-300));
+  // The bucketed coordinates: all of them, or those spreading over the most cells.
+  std::vector<int> axes(static_cast<std::size_t>(all_dims));
+  std::iota(axes.begin(), axes.end(), 0);
+  if (all_dims > kMaxGridDims) {
+    const Eigen::VectorXd spread = ((top - origin).array() / cell.array()).matrix();
+    std::stable_sort(axes.begin(), axes.end(), [&](int a, int b) { return spread(a) > spread(b); });
+    axes.resize(kMaxGridDims);
+  }
+  const int dims = static_cast<int>(axes.size());
 
-  if (dims <= kMaxGridDims) {
+  {
     // Buckets, then neighbouring buckets pairwise: a bucket is looked up 3^d / 2 times instead of
     // every box doing so, and a pair of buckets already known to lie in one component is skipped
     // without comparing their boxes (millions of boxes pave a solution set with noisy data).
@@ -82,8 +96,9 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
     std::vector<std::int64_t> key(static_cast<std::size_t>(dims));
     for (int i = 0; i < count; ++i) {
       for (int k = 0; k < dims; ++k) {
-        key[static_cast<std::size_t>(k)] =
-            static_cast<std::int64_t>(std::floor((boxes[static_cast<std::size_t>(i)].lower(k) - origin(k)) / cell(k)));
+        const int axis = axes[static_cast<std::size_t>(k)];
+        key[static_cast<std::size_t>(k)] = static_cast<std::int64_t>(
+            std::floor((boxes[static_cast<std::size_t>(i)].lower(axis) - origin(axis)) / cell(axis)));
       }
       const std::uint64_t hash = bucket_hash(key.data(), dims);
       int found = lookup(key.data(), hash);
@@ -97,11 +112,35 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
       }
       buckets[static_cast<std::size_t>(found)].members.push_back(i);
     }
+    // Each bucket's hull, `all_dims` lower and upper ends per bucket: only the boxes of a bucket
+    // that touch a neighbour's hull can touch its boxes (with a tolerance as wide as the boxes, most
+    // neighbouring buckets of a wide cluster share few touching pairs, and the scans of every pair
+    // of their boxes took most of the time).
+    const std::size_t stride = static_cast<std::size_t>(all_dims);
+    std::vector<double> hull_lo(buckets.size() * stride, std::numeric_limits<double>::infinity()), hull_hi(buckets.size() * stride, -std::numeric_limits<double>::infinity());
+    for (std::size_t b = 0; b < buckets.size(); ++b) {
+      for (const int i : buckets[b].members) {
+        const Box& box = boxes[static_cast<std::size_t>(i)];
+        for (int k = 0; k < all_dims; ++k) {
+          hull_lo[b * stride + static_cast<std::size_t>(k)] = std::min(hull_lo[b * stride + static_cast<std::size_t>(k)], box.lower(k));
+          hull_hi[b * stride + static_cast<std::size_t>(k)] = std::max(hull_hi[b * stride + static_cast<std::size_t>(k)], box.upper(k));
+        }
+      }
+    }
+    const auto touches_hull = [&](const Box& box, std::size_t b) {
+      for (int k = 0; k < all_dims; ++k) {
+        if (box.lower(k) > hull_hi[b * stride + static_cast<std::size_t>(k)] + tolerance ||
+            hull_lo[b * stride + static_cast<std::size_t>(k)] > box.upper(k) + tolerance) {
+          return false;
+        }
+      }
+      return true;
+    };
     // `whole`: both buckets already lie in one component each, so the first touching pair joins
     // them completely and the rest need not be compared.
-    const auto join = [&](const std::vector<int>& a, const std::vector<int>& b, bool same, bool whole) {
+    const auto join = [&](const std::vector<int>& a, const std::vector<int>& b, bool whole) {
       for (std::size_t p = 0; p < a.size(); ++p) {
-        for (std::size_t q = same ? p + 1 : 0; q < b.size(); ++q) {
+        for (std::size_t q = 0; q < b.size(); ++q) {
           if (find(parent, a[p]) != find(parent, b[q]) &&
               touching(boxes[static_cast<std::size_t>(a[p])], boxes[static_cast<std::size_t>(b[q])], tolerance)) {
             unite(parent, a[p], b[q]);
@@ -110,12 +149,23 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
         }
       }
     };
+    // Within a bucket: each box against the later ones, until one component holds them all
+    // (components lie within a bucket at this stage, so their sizes tell): with a tolerance as wide
+    // as the boxes the first few boxes usually join the whole bucket, which then needs no more pairs.
+    std::vector<int> size(static_cast<std::size_t>(count), 1);  // of the component, at its root
     for (Bucket& bucket : buckets) {
-      join(bucket.members, bucket.members, true, false);
-      const int root = find(parent, bucket.members[0]);
-      bool whole = true;
-      for (const int i : bucket.members) whole = whole && find(parent, i) == root;
-      if (whole) bucket.whole = bucket.members[0];
+      const std::vector<int>& a = bucket.members;
+      const auto whole = [&] { return size[static_cast<std::size_t>(find(parent, a[0]))] == static_cast<int>(a.size()); };
+      for (std::size_t p = 0; p < a.size() && !whole(); ++p) {
+        for (std::size_t q = p + 1; q < a.size(); ++q) {
+          const int rp = find(parent, a[p]), rq = find(parent, a[q]);
+          if (rp != rq && touching(boxes[static_cast<std::size_t>(a[p])], boxes[static_cast<std::size_t>(a[q])], tolerance)) {
+            parent[static_cast<std::size_t>(std::max(rp, rq))] = std::min(rp, rq);
+            size[static_cast<std::size_t>(std::min(rp, rq))] += size[static_cast<std::size_t>(std::max(rp, rq))];
+          }
+        }
+      }
+      if (whole()) bucket.whole = a[0];
     }
     // Only offsets whose first non-zero digit is +1: each pair of neighbouring buckets is then
     // visited from exactly one side.
@@ -131,6 +181,7 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
       if (first <= 0) offsets.resize(offsets.size() - static_cast<std::size_t>(dims));
     }
     std::vector<std::int64_t> probe(static_cast<std::size_t>(dims));
+    std::vector<int> near_here, near_there;  // the members that touch the other bucket's hull
     for (std::size_t b = 0; b < buckets.size(); ++b) {
       const Bucket& bucket = buckets[b];
       for (std::size_t o = 0; o < offsets.size(); o += static_cast<std::size_t>(dims)) {
@@ -143,26 +194,15 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
         const Bucket& other = buckets[static_cast<std::size_t>(found)];
         const bool both_whole = bucket.whole >= 0 && other.whole >= 0;
         if (both_whole && find(parent, bucket.whole) == find(parent, other.whole)) continue;
-        join(bucket.members, other.members, false, both_whole);
-      }
-    }
-  } else {
-    // Sweep along the coordinate in which the boxes spread over the most box widths.
-    Eigen::VectorXd top = boxes[0].upper;
-    for (const Box& box : boxes) top = top.cwiseMax(box.upper);
-    Eigen::Index axis = 0;
-    ((top - origin).array() / cell.array()).maxCoeff(&axis);
-    std::vector<int> order(static_cast<std::size_t>(count));
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
-      return boxes[static_cast<std::size_t>(a)].lower(axis) < boxes[static_cast<std::size_t>(b)].lower(axis);
-    });
-    for (std::size_t p = 0; p < order.size(); ++p) {
-      const Box& a = boxes[static_cast<std::size_t>(order[p])];
-      for (std::size_t q = p + 1; q < order.size(); ++q) {
-        const Box& b = boxes[static_cast<std::size_t>(order[q])];
-        if (b.lower(axis) > a.upper(axis) + tolerance) break;
-        if (touching(a, b, tolerance)) unite(parent, order[p], order[q]);
+        near_here.clear(), near_there.clear();
+        for (const int i : bucket.members) {
+          if (touches_hull(boxes[static_cast<std::size_t>(i)], static_cast<std::size_t>(found))) near_here.push_back(i);
+        }
+        if (near_here.empty()) continue;
+        for (const int i : other.members) {
+          if (touches_hull(boxes[static_cast<std::size_t>(i)], b)) near_there.push_back(i);
+        }
+        join(near_here, near_there, both_whole);
       }
     }
   }
