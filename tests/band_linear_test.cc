@@ -184,5 +184,35 @@ TEST(LinearRelaxation, ExcludesNothingWithHalfPlanesOutOfRange) {
   }
 }
 
+// upward_sqrt, the certificates' square root: it encloses the exact root of every end, however
+// close to a double the root is, and is as tight as CGAL's (which switches the rounding mode) or
+// one double below it at the lower end. Checked exactly under directed rounding: L^2 <= x holds
+// exactly iff the rounded-up L * L is at most x, and U^2 >= x iff the rounded-down U * U is at
+// least x.
+TEST(UpwardSqrt, EnclosesTheExactRootOfEveryEnd) {
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> mantissa(1, 2);
+  std::uniform_int_distribution<int> exponent(-1070, 1020);
+  std::vector<double> values = {0.0, 1.0, 2.0, 4.0, 0.25, 9.0, 1e-320, std::numeric_limits<double>::min(),
+                                std::numeric_limits<double>::max()};
+  for (int i = 0; i < 20000; ++i) values.push_back(std::ldexp(mantissa(random), exponent(random)));
+  for (int i = 1; i < 2000; ++i) values.push_back(static_cast<double>(i) * i);  // perfect squares
+  CGAL::Protect_FPU_rounding<true> protect;
+  for (const double x : values) {
+    const Interval root = upward_sqrt(Interval(x));
+    const double lower = root.inf(), upper = root.sup();
+    EXPECT_LE(lower * lower, x) << x;       // rounded up: the exact square is at most x
+    EXPECT_GE(-((-upper) * upper), x) << x;  // rounded down: the exact square is at least x
+    const Interval reference = CGAL::sqrt(Interval(x));
+    EXPECT_EQ(upper, reference.sup()) << x;
+    EXPECT_TRUE(lower == reference.inf() || lower == std::nextafter(reference.inf(), 0.0)) << x;
+  }
+  // An interval of several doubles, and one reaching below zero.
+  const Interval wide = upward_sqrt(Interval(2.0, 3.0));
+  EXPECT_LE(wide.inf() * wide.inf(), 2.0);
+  EXPECT_GE(-((-wide.sup()) * wide.sup()), 3.0);
+  EXPECT_EQ(upward_sqrt(Interval(-1.0, 4.0)).inf(), 0.0);
+}
+
 }  // namespace
 }  // namespace tdoa::search

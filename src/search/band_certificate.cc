@@ -17,7 +17,7 @@ namespace {
 Interval radius_interval(double x_lo, double x_hi, double y_lo, double y_hi, double cx, double cy) {
   const double dx = std::max((Interval(x_hi) - cx).sup(), (Interval(cx) - x_lo).sup());
   const double dy = std::max((Interval(y_hi) - cy).sup(), (Interval(cy) - y_lo).sup());
-  return CGAL::sqrt(Interval(dx) * dx + Interval(dy) * dy);
+  return upward_sqrt(Interval(dx) * dx + Interval(dy) * dy);
 }
 
 constexpr int kExtraDepth = 6;  // a leaf the intervals cannot decide is split this much further

@@ -120,7 +120,7 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
       const auto i = static_cast<std::size_t>(signal.heard[q]);
       range[q] = c * Interval(signal.time[q]);
       const Interval dx = mx[i] - sx, dy = my[i] - sy;
-      const Interval distance = CGAL::sqrt(CGAL::square(dx) + CGAL::square(dy));
+      const Interval distance = upward_sqrt(CGAL::square(dx) + CGAL::square(dy));
       if (!intersect(&w, range[q] + allowed - distance)) return Narrowing::kEmpty;
       if (distance.inf() <= 0) {
         usable = false;
@@ -139,7 +139,7 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
     t.centre.resize(static_cast<Eigen::Index>(k), 3);
     for (std::size_t q = 0; q < k; ++q) {
       const auto i = static_cast<std::size_t>(signal.heard[q]);
-      t.e0[q] = CGAL::sqrt(CGAL::square(Interval(m0x[i]) - t.sx0) + CGAL::square(Interval(m0y[i]) - t.sy0)) + t.w0 -
+      t.e0[q] = upward_sqrt(CGAL::square(Interval(m0x[i]) - t.sx0) + CGAL::square(Interval(m0y[i]) - t.sy0)) + t.w0 -
                 range[q];
       t.centre.row(static_cast<Eigen::Index>(q)) << -middle(t.ux[q]), -middle(t.uy[q]), 1;
     }
