@@ -189,7 +189,7 @@ TEST(LinearRelaxation, ExcludesNothingWithHalfPlanesOutOfRange) {
 // one double below it at the lower end. Checked exactly under directed rounding: L^2 <= x holds
 // exactly iff the rounded-up L * L is at most x, and U^2 >= x iff the rounded-down U * U is at
 // least x.
-TEST(UpwardSqrt, EnclosesTheExactRootOfEveryEnd) {
+TEST(UpwardSqrt, EnclosesTheExactRootOfEveryEnd) {  // and upward_sqrt2, two at once
   std::mt19937_64 random(11);
   std::uniform_real_distribution<double> mantissa(1, 2);
   std::uniform_int_distribution<int> exponent(-1070, 1020);
@@ -206,6 +206,13 @@ TEST(UpwardSqrt, EnclosesTheExactRootOfEveryEnd) {
     const Interval reference = CGAL::sqrt(Interval(x));
     EXPECT_EQ(upper, reference.sup()) << x;
     EXPECT_TRUE(lower == reference.inf() || lower == std::nextafter(reference.inf(), 0.0)) << x;
+    // The packed pair gives the same ends as one at a time.
+    Interval first, second;
+    upward_sqrt2(Interval(x), Interval(0.5 * x, x), &first, &second);
+    EXPECT_EQ(first.inf(), lower) << x;
+    EXPECT_EQ(first.sup(), upper) << x;
+    EXPECT_EQ(second.inf(), upward_sqrt(Interval(0.5 * x)).inf()) << x;
+    EXPECT_EQ(second.sup(), upper) << x;
   }
   // An interval of several doubles, and one reaching below zero.
   const Interval wide = upward_sqrt(Interval(2.0, 3.0));

@@ -15,6 +15,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace tdoa::search::kernel {
 
@@ -31,7 +34,20 @@ inline void square_point(double t, double* x, double* y) {
   }
 }
 
-// Number-type policy: "certainly" and "possibly" comparisons and the bounds of a value.
+// The square roots of a and b, in one instruction where SSE2 has it (every x86-64): the tests are
+// bound by the square root unit, and a packed pair costs what one root does.
+inline void two_roots(double a, double b, double* root_a, double* root_b) {
+#if defined(__SSE2__)
+  const __m128d roots = _mm_sqrt_pd(_mm_set_pd(b, a));
+  *root_a = _mm_cvtsd_f64(roots);
+  *root_b = _mm_cvtsd_f64(_mm_unpackhi_pd(roots, roots));
+#else
+  *root_a = std::sqrt(a), *root_b = std::sqrt(b);
+#endif
+}
+
+// Number-type policy: "certainly" and "possibly" comparisons and the bounds of a value; sqrt2
+// takes two independent square roots at once.
 struct DoubleOps {
   using NT = double;
   static bool certainly_less(double a, double b) { return a < b; }
@@ -39,6 +55,7 @@ struct DoubleOps {
   static double lower(double a) { return a; }
   static double upper(double a) { return a; }
   static double sqrt(double a) { return std::sqrt(a); }
+  static void sqrt2(double a, double b, double* root_a, double* root_b) { two_roots(a, b, root_a, root_b); }
   static double from(double a) { return a; }
   static double max(double a, double b) { return std::max(a, b); }
   static double min(double a, double b) { return std::min(a, b); }
@@ -93,8 +110,8 @@ bool spread_is_empty(const Members& members, int count, double x_lo, double x_hi
     const NT gy = Ops::max(Ops::max(NT(y_lo) - m.y_hi, m.y_lo - y_hi), Ops::from(0));
     const NT fx = Ops::max(m.x_hi - x_lo, NT(x_hi) - m.x_lo);
     const NT fy = Ops::max(m.y_hi - y_lo, NT(y_hi) - m.y_lo);
-    const NT nearest = Ops::sqrt(gx * gx + gy * gy);
-    NT farthest = Ops::sqrt(fx * fx + fy * fy);
+    NT nearest, farthest;
+    Ops::sqrt2(gx * gx + gy * gy, fx * fx + fy * fy, &nearest, &farthest);
     if (m.reach < kInfinity) {
       if (Ops::certainly_less(Ops::from(m.reach), nearest)) return true;
       farthest = Ops::min(farthest, Ops::from(m.reach));
@@ -158,8 +175,8 @@ bool cone_sector(const Bands& bands, int count, const Members& members, double t
   square_point(t0, &p0x, &p0y);
   square_point(t1 == 8 ? 0 : t1, &p1x, &p1y);
   if (t1 == 8) p1x = 1, p1y = -1;  // the end of side 3 is the start of side 0
-  const NT n0 = Ops::sqrt(NT(p0x) * p0x + NT(p0y) * p0y);
-  const NT n1 = Ops::sqrt(NT(p1x) * p1x + NT(p1y) * p1y);
+  NT n0, n1;
+  Ops::sqrt2(NT(p0x) * p0x + NT(p0y) * p0y, NT(p1x) * p1x + NT(p1y) * p1y, &n0, &n1);
   const NT e0x = NT(p0x) / n0, e0y = NT(p0y) / n0, e1x = NT(p1x) / n1, e1y = NT(p1y) / n1;
   double lower = rho_min, upper = rho_max;  // rho_max: an upper bound, rounded up by the caller
   for (int k = 0; k < count; ++k) {

@@ -72,8 +72,7 @@ inline void box_reach(double x_lo, double x_hi, double y_lo, double y_hi, double
                       double* far) {
   const double gx = std::max({x_lo - x, x - x_hi, 0.0}), gy = std::max({y_lo - y, y - y_hi, 0.0});
   const double fx = std::max(x_hi - x, x - x_lo), fy = std::max(y_hi - y, y - y_lo);
-  *near = std::sqrt(gx * gx + gy * gy);
-  *far = std::sqrt(fx * fx + fy * fy);
+  kernel::two_roots(gx * gx + gy * gy, fx * fx + fy * fy, near, far);
 }
 
 // Whether an emission time fits every receiver for a source at (x, y). With `central`, distances
@@ -131,8 +130,8 @@ double emission_gap(const SignalData& signal, const std::vector<ReceiverBox>& bo
     const ReceiverBox& r = boxes[static_cast<std::size_t>(signal.heard[k])];
     double nx, ny, fx, fy;
     kernel::box_offsets(r.x_lo, r.x_hi, r.y_lo, r.y_hi, x, y, &nx, &ny, &fx, &fy);
-    double far = std::sqrt(fx * fx + fy * fy);
-    const double near = std::sqrt(nx * nx + ny * ny);
+    double far, near;
+    kernel::two_roots(fx * fx + fy * fy, nx * nx + ny * ny, &far, &near);
     const bool capped = far > reach;  // then the bound no longer moves with the source
     if (capped) far = reach;
     const double lower = signal.range[k] - eps_len - far, upper = signal.range[k] + eps_len - near;

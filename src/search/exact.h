@@ -22,6 +22,9 @@ struct ExactOps {
   static double lower(const Exact& a) { return CGAL::to_interval(a).first; }
   static double upper(const Exact& a) { return CGAL::to_interval(a).second; }
   static Exact sqrt(const Exact& a) { return CGAL::sqrt(a); }
+  static void sqrt2(const Exact& a, const Exact& b, Exact* root_a, Exact* root_b) {
+    *root_a = CGAL::sqrt(a), *root_b = CGAL::sqrt(b);
+  }
   static Exact from(double a) { return Exact(a); }
   static Exact max(const Exact& a, const Exact& b) { return a < b ? b : a; }
   static Exact min(const Exact& a, const Exact& b) { return b < a ? b : a; }

@@ -3,6 +3,7 @@
 // translation units compiled with -frounding-math, and evaluate under Protect_FPU_rounding.
 #pragma once
 
+#include "search/band_kernel.h"
 #include "search/band_signal.h"
 #include "search/band_test.h"
 
@@ -18,22 +19,34 @@ namespace tdoa::search {
 
 using Interval = CGAL::Interval_nt<false>;  // needs the rounding mode set: Protect_FPU_rounding
 
-// The square root of an interval under the upward rounding that every operation on Interval
-// runs in, without switching the rounding mode (CGAL::sqrt switches it twice, which took a third
-// of the time of the certificate's cone tests): the rounded-up root of the upper end bounds it
-// above, and the double just below the rounded-up root of the lower end lies below that end's
-// exact root (the rounded-up root is the least double at or above it).
+// Square roots of intervals under the upward rounding that every operation on Interval runs in,
+// without switching the rounding mode (CGAL::sqrt switches it twice, which took a third of the
+// time of the certificate's cone tests): the rounded-up root of the upper end bounds it above,
+// and the double just below the rounded-up root of the lower end lies below that end's exact root
+// (the rounded-up root is the least double at or above it).
+namespace upward_detail {
+// The lower end from the rounded-up root `above` of a lower end `end` (0 unless end > 0).
+inline double below(double above, double end) {
+  if (!(end > 0)) return 0;
+  if (above == std::numeric_limits<double>::infinity()) return std::numeric_limits<double>::max();
+  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(above) - 1);  // positive: one double down
+}
+}  // namespace upward_detail
+
 inline Interval upward_sqrt(const Interval& a) {
   CGAL_assertion(CGAL::FPU_get_cw() == CGAL_FE_UPWARD);
-  const double upper = std::sqrt(a.sup());
-  double lower = 0;
-  if (a.inf() > 0) {
-    const double above = std::sqrt(a.inf());  // positive; finite unless a.inf() is
-    lower = above == std::numeric_limits<double>::infinity()
-                ? std::numeric_limits<double>::max()
-                : std::bit_cast<double>(std::bit_cast<std::uint64_t>(above) - 1);
-  }
-  return Interval(lower, upper);
+  const double low_end = a.inf() > 0 ? a.inf() : 0;
+  return Interval(upward_detail::below(std::sqrt(low_end), a.inf()), std::sqrt(a.sup()));
+}
+
+// Two at once: the four roots in two packed instructions.
+inline void upward_sqrt2(const Interval& a, const Interval& b, Interval* root_a, Interval* root_b) {
+  CGAL_assertion(CGAL::FPU_get_cw() == CGAL_FE_UPWARD);
+  double low_a, low_b, high_a, high_b;
+  kernel::two_roots(a.inf() > 0 ? a.inf() : 0, b.inf() > 0 ? b.inf() : 0, &low_a, &low_b);
+  kernel::two_roots(a.sup(), b.sup(), &high_a, &high_b);
+  *root_a = Interval(upward_detail::below(low_a, a.inf()), high_a);
+  *root_b = Interval(upward_detail::below(low_b, b.inf()), high_b);
 }
 
 // Number-type policy of the kernels (band_kernel.h, ring_kernel.h) for intervals.
@@ -44,6 +57,9 @@ struct IntervalOps {
   static double lower(const Interval& a) { return a.inf(); }
   static double upper(const Interval& a) { return a.sup(); }
   static Interval sqrt(const Interval& a) { return upward_sqrt(a); }
+  static void sqrt2(const Interval& a, const Interval& b, Interval* root_a, Interval* root_b) {
+    upward_sqrt2(a, b, root_a, root_b);
+  }
   static Interval from(double a) { return Interval(a); }
   static Interval max(const Interval& a, const Interval& b) {
     return Interval(std::max(a.inf(), b.inf()), std::max(a.sup(), b.sup()));

@@ -33,8 +33,7 @@ void box_distances(const PointBox& a, const PointBox& b, NT* nearest, NT* farthe
   const NT gy = Ops::max(Ops::max(NT(a.y_lo) - b.y_hi, NT(b.y_lo) - a.y_hi), zero);
   const NT fx = Ops::max(NT(a.x_hi) - b.x_lo, NT(b.x_hi) - a.x_lo);
   const NT fy = Ops::max(NT(a.y_hi) - b.y_lo, NT(b.y_hi) - a.y_lo);
-  *nearest = Ops::sqrt(gx * gx + gy * gy);
-  *farthest = Ops::sqrt(fx * fx + fy * fy);
+  Ops::sqrt2(gx * gx + gy * gy, fx * fx + fy * fy, nearest, farthest);
 }
 
 }  // namespace tdoa::search::kernel
