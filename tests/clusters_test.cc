@@ -98,5 +98,25 @@ TEST(ConnectedBoxes, TouchingWithinTheToleranceOnlyInEveryCoordinate) {
   EXPECT_TRUE(connected_boxes({}, 1e-3).empty());
 }
 
+// A 5-dimensional lattice of boxes whose gaps equal the tolerance exactly (dyadic, so no rounding)
+// is one cluster; with gaps one step wider, every box is alone. The gaps sit on bucket faces,
+// where skipping neighbours whose faces no box reaches must not lose a pair.
+TEST(ConnectedBoxes, LatticeWithGapsAtTheToleranceExactly) {
+  const double width = 0.25, gap = 0.125;
+  for (const double extra : {0.0, 1.0 / 1024}) {
+    std::vector<Box> boxes;
+    for (int code = 0; code < 243; ++code) {
+      Box box{Eigen::VectorXd(5), Eigen::VectorXd(5)};
+      for (int k = 0, rest = code; k < 5; ++k, rest /= 3) {
+        box.lower(k) = (rest % 3) * (width + gap + extra) - 1.0;
+        box.upper(k) = box.lower(k) + width;
+      }
+      boxes.push_back(box);
+    }
+    const std::vector<std::vector<int>> groups = connected_boxes(boxes, gap);
+    EXPECT_EQ(groups.size(), extra == 0 ? 1u : 243u) << "extra " << extra;
+  }
+}
+
 }  // namespace
 }  // namespace tdoa::search

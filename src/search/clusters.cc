@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
-#include <unordered_map>
 
 namespace tdoa::search {
 namespace {
@@ -30,11 +29,14 @@ void unite(std::vector<int>& parent, int a, int b) {
   if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
 }
 
-// Hash of a bucket's integer coordinates. Collisions only cost a comparison of coordinates.
+// Hash of a bucket's integer coordinates. Collisions only cost a comparison of coordinates; the
+// final mix spreads the high bits into the low ones, which index the table.
 std::uint64_t bucket_hash(const std::int64_t* key, int dims) {
   std::uint64_t h = 1469598103934665603ull;
   for (int k = 0; k < dims; ++k) h = (h ^ static_cast<std::uint64_t>(key[k])) * 1099511628211ull;
-  return h;
+  h ^= h >> 32;
+  h *= 0x9e3779b97f4a7c15ull;
+  return h ^ (h >> 29);
 }
 
 }  // namespace
@@ -59,6 +61,7 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
     origin = origin.cwiseMin(box.lower);
     top = top.cwiseMax(box.upper);
   }
+  const Eigen::VectorXd widest = cell;
   cell.array() += 2 * tolerance;
   cell = cell.cwiseMax(Eigen::VectorXd::Constant(all_dims, 1e-300));
   // The bucketed coordinates: all of them, or those spreading over the most cells.
@@ -80,19 +83,23 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
       int whole = -1;  // a member whose component holds every member, if one does
     };
     std::vector<Bucket> buckets;
-    // Buckets' integer coordinates, `dims` per bucket in one array, and a hash index over them with
-    // chains for collisions (a million boxes: vectors per bucket and per hash cost most of the time).
+    // Buckets' integer coordinates, `dims` per bucket in one array, and an open-addressing hash
+    // table over them (slot: bucket index or -1; a power of two at least twice the boxes, probed
+    // linearly): a million boxes make as many buckets, each looked up 3^d / 2 times, and vectors
+    // per bucket, per hash or a node-based map cost most of the time.
     std::vector<std::int64_t> keys;
-    std::vector<int> chain;  // the next bucket with the same hash, or -1
-    std::unordered_map<std::uint64_t, int> index;  // hash -> first bucket with it
-    index.reserve(static_cast<std::size_t>(count));
-    const auto lookup = [&](const std::int64_t* key, std::uint64_t hash) {
-      const auto it = index.find(hash);
-      for (int b = it == index.end() ? -1 : it->second; b >= 0; b = chain[static_cast<std::size_t>(b)]) {
-        if (std::equal(key, key + dims, keys.data() + static_cast<std::ptrdiff_t>(b) * dims)) return b;
+    std::size_t slots = 16;
+    while (slots < 2 * static_cast<std::size_t>(count)) slots *= 2;
+    std::vector<int> table(slots, -1);
+    const std::size_t mask = slots - 1;
+    // The slot holding the bucket with this key, or the empty slot where it would go.
+    const auto slot_of = [&](const std::int64_t* key, std::uint64_t hash) {
+      for (std::size_t at = static_cast<std::size_t>(hash) & mask;; at = (at + 1) & mask) {
+        const int b = table[at];
+        if (b < 0 || std::equal(key, key + dims, keys.data() + static_cast<std::ptrdiff_t>(b) * dims)) return at;
       }
-      return -1;
     };
+    const auto lookup = [&](const std::int64_t* key, std::uint64_t hash) { return table[slot_of(key, hash)]; };
     std::vector<std::int64_t> key(static_cast<std::size_t>(dims));
     for (int i = 0; i < count; ++i) {
       for (int k = 0; k < dims; ++k) {
@@ -100,15 +107,12 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
         key[static_cast<std::size_t>(k)] = static_cast<std::int64_t>(
             std::floor((boxes[static_cast<std::size_t>(i)].lower(axis) - origin(axis)) / cell(axis)));
       }
-      const std::uint64_t hash = bucket_hash(key.data(), dims);
-      int found = lookup(key.data(), hash);
+      const std::size_t at = slot_of(key.data(), bucket_hash(key.data(), dims));
+      int found = table[at];
       if (found < 0) {
-        found = static_cast<int>(buckets.size());
+        found = table[at] = static_cast<int>(buckets.size());
         buckets.emplace_back();
         keys.insert(keys.end(), key.begin(), key.end());
-        const auto [it, inserted] = index.emplace(hash, found);
-        chain.push_back(inserted ? -1 : it->second);
-        it->second = found;
       }
       buckets[static_cast<std::size_t>(found)].members.push_back(i);
     }
@@ -182,9 +186,27 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
     }
     std::vector<std::int64_t> probe(static_cast<std::size_t>(dims));
     std::vector<int> near_here, near_there;  // the members that touch the other bucket's hull
+    // Which faces of a bucket its boxes can reach across: a box of the bucket above starts at or
+    // beyond the face, one of the bucket below ends before the face plus the widest box, so a
+    // neighbour in a direction none of the boxes reaches need not be looked up (half the lookups
+    // or more in a dense paving, each a cache miss). The slack covers the rounding of the keys.
+    std::vector<char> reach_up(static_cast<std::size_t>(dims)), reach_down(static_cast<std::size_t>(dims));
     for (std::size_t b = 0; b < buckets.size(); ++b) {
       const Bucket& bucket = buckets[b];
+      for (int k = 0; k < dims; ++k) {
+        const int axis = axes[static_cast<std::size_t>(k)];
+        const double face = origin(axis) + static_cast<double>(keys[b * static_cast<std::size_t>(dims) + static_cast<std::size_t>(k)]) * cell(axis);
+        const double slack = 1e-9 * cell(axis) + 1e-12 * std::abs(face);
+        reach_up[static_cast<std::size_t>(k)] = hull_hi[b * stride + static_cast<std::size_t>(axis)] + tolerance >= face + cell(axis) - slack;
+        reach_down[static_cast<std::size_t>(k)] = hull_lo[b * stride + static_cast<std::size_t>(axis)] - tolerance <= face + widest(axis) + slack;
+      }
       for (std::size_t o = 0; o < offsets.size(); o += static_cast<std::size_t>(dims)) {
+        bool reachable = true;
+        for (int k = 0; k < dims && reachable; ++k) {
+          const int digit = offsets[o + static_cast<std::size_t>(k)];
+          reachable = digit == 0 || (digit > 0 ? reach_up : reach_down)[static_cast<std::size_t>(k)];
+        }
+        if (!reachable) continue;
         for (int k = 0; k < dims; ++k) {
           probe[static_cast<std::size_t>(k)] = keys[b * static_cast<std::size_t>(dims) + static_cast<std::size_t>(k)] +
                                                offsets[o + static_cast<std::size_t>(k)];
