@@ -185,18 +185,18 @@ RefineSummary refine_configuration(const Instance& instance, Configuration* conf
   RefineSummary summary;
   summary.initial_cost = summary.final_cost = cost_of(instance, c);
   double lambda = options.initial_lambda;
-  Eigen::MatrixXd jacobian;
+  Eigen::MatrixXd jacobian;  // dense, but solved by blocks (damped_step)
   Eigen::VectorXd residual;
+  // Unit weights: damped_step then solves (N + lambda diag N) step = -J^T r, N = J^T J, by
+  // eliminating each signal's block. The dense normal equations took most of a search's time
+  // after its exploration at m = 40 (125 unknowns; 20 to 60 ms of 35 to 90 ms, 2 threads).
+  const Eigen::VectorXd unit = Eigen::VectorXd::Ones(residuals.rows());
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     residuals.evaluate(c, &residual, &jacobian);
-    const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
-    const Eigen::VectorXd gradient = jacobian.transpose() * residual;
     const double cost = 0.5 * residual.squaredNorm();
     bool improved = false;
     for (int attempt = 0; attempt < 12 && !improved; ++attempt) {
-      Eigen::MatrixXd damped = normal;
-      damped.diagonal() += lambda * (normal.diagonal().array() + 1e-30).matrix();
-      const Eigen::VectorXd step = damped.ldlt().solve(-gradient);
+      const Eigen::VectorXd step = damped_step(residuals, jacobian, residual, unit, lambda);
       Configuration trial = residuals.moved(c, step);
       const double trial_cost = cost_of(instance, trial);
       if (std::isfinite(trial_cost) && trial_cost < cost) {
