@@ -134,45 +134,60 @@ class Residuals {
   int rows_ = 0, receiver_unknowns_ = 0, block_ = 0;
 };
 
-// The step of damped, weighted Gauss-Newton: (N + lambda diag N) step = -J^T W r with
-// N = J^T W J, solved by eliminating each signal's block (a Schur complement on the receivers),
-// since a row involves only the receivers and one signal: tens of times fewer operations than
-// the dense normal equations at m = 20.
-Eigen::VectorXd damped_step(const Residuals& layout, const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& residual,
-                            const Eigen::VectorXd& weights, double lambda) {
+// The weighted normal equations N = J^T W J and g = -J^T W r by blocks: a row involves only the
+// receivers and one signal's block (its source and emission time), so N is the receivers' block
+// `a`, each signal's own block and its coupling to the receivers. Independent of the damping, so
+// built once per linearization however many dampings are tried.
+struct BlockNormal {
+  Eigen::MatrixXd a;         // r x r
+  Eigen::VectorXd ga;        // r
+  Eigen::MatrixXd coupling;  // r x (m b): signal j in columns j b to j b + b - 1
+  Eigen::MatrixXd own;       // b x (m b)
+  Eigen::VectorXd gown;      // m b
+};
+
+BlockNormal block_normal(const Residuals& layout, const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& residual,
+                         const Eigen::VectorXd& weights) {
   const int r = layout.receiver_unknowns(), b = layout.block(), m = layout.signals();
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(r, r);
-  Eigen::VectorXd ga = Eigen::VectorXd::Zero(r);
-  std::vector<Eigen::MatrixXd> coupling(static_cast<std::size_t>(m), Eigen::MatrixXd::Zero(r, b));
-  std::vector<Eigen::MatrixXd> own(static_cast<std::size_t>(m), Eigen::MatrixXd::Zero(b, b));
-  std::vector<Eigen::VectorXd> gown(static_cast<std::size_t>(m), Eigen::VectorXd::Zero(b));
+  BlockNormal n{Eigen::MatrixXd::Zero(r, r), Eigen::VectorXd::Zero(r), Eigen::MatrixXd::Zero(r, m * b),
+                Eigen::MatrixXd::Zero(b, m * b), Eigen::VectorXd::Zero(m * b)};
   for (int row = 0; row < layout.rows(); ++row) {
-    const auto j = static_cast<std::size_t>(layout.signal_of_row(row));
-    const Eigen::RowVectorXd jr = jacobian.row(row).head(r);
-    const Eigen::RowVectorXd js = jacobian.row(row).segment(r + static_cast<int>(j) * b, b);
+    const int at = layout.signal_of_row(row) * b;
+    const auto jr = jacobian.row(row).head(r);
+    const auto js = jacobian.row(row).segment(r + at, b);
     const double w = weights(row);
-    a.noalias() += w * jr.transpose() * jr;
-    coupling[j].noalias() += w * jr.transpose() * js;
-    own[j].noalias() += w * js.transpose() * js;
-    ga -= w * residual(row) * jr.transpose();
-    gown[j] -= w * residual(row) * js.transpose();
+    n.a.noalias() += w * jr.transpose() * jr;
+    n.coupling.middleCols(at, b).noalias() += w * jr.transpose() * js;
+    n.own.middleCols(at, b).noalias() += w * js.transpose() * js;
+    n.ga.noalias() -= w * residual(row) * jr.transpose();
+    n.gown.segment(at, b).noalias() -= w * residual(row) * js.transpose();
   }
-  a.diagonal() += lambda * (a.diagonal().array() + 1e-30).matrix();
-  Eigen::MatrixXd schur = a;
-  Eigen::VectorXd rhs = ga;
-  std::vector<Eigen::LDLT<Eigen::MatrixXd>> blocks;
-  blocks.reserve(static_cast<std::size_t>(m));
-  for (std::size_t j = 0; j < static_cast<std::size_t>(m); ++j) {
-    own[j].diagonal() += lambda * (own[j].diagonal().array() + 1e-30).matrix();
-    blocks.emplace_back(own[j]);
-    schur -= coupling[j] * blocks[j].solve(coupling[j].transpose());
-    rhs -= coupling[j] * blocks[j].solve(gown[j]);
+  return n;
+}
+
+// The step of damped, weighted Gauss-Newton: (N + lambda diag N) step = g, solved by eliminating
+// each signal's block (a Schur complement on the receivers): tens of times fewer operations than
+// the dense normal equations at m = 20.
+Eigen::VectorXd damped_step(const Residuals& layout, const BlockNormal& n, double lambda) {
+  const int r = layout.receiver_unknowns(), b = layout.block(), m = layout.signals();
+  Eigen::MatrixXd schur = n.a;
+  schur.diagonal() += lambda * (n.a.diagonal().array() + 1e-30).matrix();
+  Eigen::VectorXd rhs = n.ga;
+  Eigen::MatrixXd eliminated(m * b, r);  // own_j^-1 coupling_j^T, signal by signal
+  Eigen::VectorXd own_rhs(m * b);        // own_j^-1 gown_j
+  for (int j = 0; j < m; ++j) {
+    Eigen::MatrixXd own = n.own.middleCols(j * b, b);
+    own.diagonal() += lambda * (own.diagonal().array() + 1e-30).matrix();
+    const Eigen::LDLT<Eigen::MatrixXd> block(own);
+    const auto coupling = n.coupling.middleCols(j * b, b);
+    eliminated.middleRows(j * b, b) = block.solve(coupling.transpose());
+    own_rhs.segment(j * b, b) = block.solve(n.gown.segment(j * b, b));
+    schur.noalias() -= coupling * eliminated.middleRows(j * b, b);
+    rhs.noalias() -= coupling * own_rhs.segment(j * b, b);
   }
   Eigen::VectorXd step(layout.cols());
   step.head(r) = schur.ldlt().solve(rhs);
-  for (std::size_t j = 0; j < static_cast<std::size_t>(m); ++j) {
-    step.segment(r + static_cast<int>(j) * b, b) = blocks[j].solve(gown[j] - coupling[j].transpose() * step.head(r));
-  }
+  step.tail(m * b).noalias() = own_rhs - eliminated * step.head(r);
   return step;
 }
 
@@ -194,9 +209,10 @@ RefineSummary refine_configuration(const Instance& instance, Configuration* conf
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     residuals.evaluate(c, &residual, &jacobian);
     const double cost = 0.5 * residual.squaredNorm();
+    const BlockNormal normal = block_normal(residuals, jacobian, residual, unit);
     bool improved = false;
     for (int attempt = 0; attempt < 12 && !improved; ++attempt) {
-      const Eigen::VectorXd step = damped_step(residuals, jacobian, residual, unit, lambda);
+      const Eigen::VectorXd step = damped_step(residuals, normal, lambda);
       Configuration trial = residuals.moved(c, step);
       const double trial_cost = cost_of(instance, trial);
       if (std::isfinite(trial_cost) && trial_cost < cost) {
@@ -239,7 +255,7 @@ MinimaxSummary refine_max_residual(const Instance& instance, Configuration* conf
     Eigen::VectorXd best_step = Eigen::VectorXd::Zero(cols);
     double best_linear = summary.final_max;
     for (int inner = 0; inner < options.lawson_iterations; ++inner) {
-      const Eigen::VectorXd step = damped_step(residuals, jacobian, residual, weights, lambda);
+      const Eigen::VectorXd step = damped_step(residuals, block_normal(residuals, jacobian, residual, weights), lambda);
       const Eigen::VectorXd linear = (residual + jacobian * step).cwiseAbs();
       const double worst = linear.maxCoeff();
       if (!std::isfinite(worst)) break;
