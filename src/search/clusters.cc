@@ -74,158 +74,163 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
   }
   const int dims = static_cast<int>(axes.size());
 
-  {
-    // Buckets, then neighbouring buckets pairwise: a bucket is looked up 3^d / 2 times instead of
-    // every box doing so, and a pair of buckets already known to lie in one component is skipped
-    // without comparing their boxes (millions of boxes pave a solution set with noisy data).
-    struct Bucket {
-      std::vector<int> members;
-      int whole = -1;  // a member whose component holds every member, if one does
-    };
-    std::vector<Bucket> buckets;
-    // Buckets' integer coordinates, `dims` per bucket in one array, and an open-addressing hash
-    // table over them (slot: bucket index or -1; a power of two at least twice the boxes, probed
-    // linearly): a million boxes make as many buckets, each looked up 3^d / 2 times, and vectors
-    // per bucket, per hash or a node-based map cost most of the time.
-    std::vector<std::int64_t> keys;
-    std::size_t slots = 16;
-    while (slots < 2 * static_cast<std::size_t>(count)) slots *= 2;
-    std::vector<int> table(slots, -1);
-    const std::size_t mask = slots - 1;
-    // The slot holding the bucket with this key, or the empty slot where it would go.
-    const auto slot_of = [&](const std::int64_t* key, std::uint64_t hash) {
-      for (std::size_t at = static_cast<std::size_t>(hash) & mask;; at = (at + 1) & mask) {
-        const int b = table[at];
-        if (b < 0 || std::equal(key, key + dims, keys.data() + static_cast<std::ptrdiff_t>(b) * dims)) return at;
+  // Buckets, then neighbouring buckets pairwise: a bucket is looked up 3^d / 2 times instead of
+  // every box doing so, and a pair of buckets already known to lie in one component is skipped
+  // without comparing their boxes (millions of boxes pave a solution set with noisy data).
+  struct Bucket {
+    std::vector<int> members;
+    int whole = -1;  // a member whose component holds every member, if one does
+  };
+  std::vector<Bucket> buckets;
+  // Buckets' integer coordinates, `dims` per bucket in one array, and an open-addressing hash
+  // table over them (slot: bucket index or -1; a power of two at least twice the boxes, probed
+  // linearly): a million boxes make as many buckets, each looked up 3^d / 2 times, and vectors
+  // per bucket, per hash or a node-based map cost most of the time.
+  std::vector<std::int64_t> keys;
+  std::size_t slots = 16;
+  while (slots < 2 * static_cast<std::size_t>(count)) slots *= 2;
+  std::vector<int> table(slots, -1);
+  const std::size_t mask = slots - 1;
+  // The slot holding the bucket with this key, or the empty slot where it would go.
+  const auto slot_of = [&](const std::int64_t* key, std::uint64_t hash) {
+    for (std::size_t at = static_cast<std::size_t>(hash) & mask;; at = (at + 1) & mask) {
+      const int b = table[at];
+      if (b < 0 || std::equal(key, key + dims, keys.data() + static_cast<std::ptrdiff_t>(b) * dims)) return at;
+    }
+  };
+  const auto lookup = [&](const std::int64_t* key, std::uint64_t hash) { return table[slot_of(key, hash)]; };
+  std::vector<std::int64_t> key(static_cast<std::size_t>(dims));
+  for (int i = 0; i < count; ++i) {
+    for (int k = 0; k < dims; ++k) {
+      const int axis = axes[static_cast<std::size_t>(k)];
+      key[static_cast<std::size_t>(k)] = static_cast<std::int64_t>(
+          std::floor((boxes[static_cast<std::size_t>(i)].lower(axis) - origin(axis)) / cell(axis)));
+    }
+    const std::size_t at = slot_of(key.data(), bucket_hash(key.data(), dims));
+    int found = table[at];
+    if (found < 0) {
+      found = table[at] = static_cast<int>(buckets.size());
+      buckets.emplace_back();
+      keys.insert(keys.end(), key.begin(), key.end());
+    }
+    buckets[static_cast<std::size_t>(found)].members.push_back(i);
+  }
+  // Each bucket's hull, `all_dims` lower and upper ends per bucket: only the boxes of a bucket
+  // that touch a neighbour's hull can touch its boxes (with a tolerance as wide as the boxes, most
+  // neighbouring buckets of a wide cluster share few touching pairs, and the scans of every pair
+  // of their boxes took most of the time).
+  const std::size_t stride = static_cast<std::size_t>(all_dims);
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  std::vector<double> hull_lo(buckets.size() * stride, kInfinity), hull_hi(buckets.size() * stride, -kInfinity);
+  for (std::size_t b = 0; b < buckets.size(); ++b) {
+    double* lo = hull_lo.data() + b * stride;
+    double* hi = hull_hi.data() + b * stride;
+    for (const int i : buckets[b].members) {
+      const Box& box = boxes[static_cast<std::size_t>(i)];
+      for (int k = 0; k < all_dims; ++k) lo[k] = std::min(lo[k], box.lower(k)), hi[k] = std::max(hi[k], box.upper(k));
+    }
+  }
+  const auto touches_hull = [&](const Box& box, std::size_t b) {
+    const double* lo = hull_lo.data() + b * stride;
+    const double* hi = hull_hi.data() + b * stride;
+    for (int k = 0; k < all_dims; ++k) {
+      if (box.lower(k) > hi[k] + tolerance || lo[k] > box.upper(k) + tolerance) return false;
+    }
+    return true;
+  };
+  // `whole`: both buckets already lie in one component each, so the first touching pair joins
+  // them completely and the rest need not be compared.
+  const auto join = [&](const std::vector<int>& a, const std::vector<int>& b, bool whole) {
+    for (std::size_t p = 0; p < a.size(); ++p) {
+      for (std::size_t q = 0; q < b.size(); ++q) {
+        if (find(parent, a[p]) != find(parent, b[q]) &&
+            touching(boxes[static_cast<std::size_t>(a[p])], boxes[static_cast<std::size_t>(b[q])], tolerance)) {
+          unite(parent, a[p], b[q]);
+          if (whole) return;
+        }
       }
+    }
+  };
+  // Within a bucket: each box against the later ones, until one component holds them all
+  // (components lie within a bucket at this stage, so their sizes tell): with a tolerance as wide
+  // as the boxes the first few boxes usually join the whole bucket, which then needs no more pairs.
+  std::vector<int> size(static_cast<std::size_t>(count), 1);  // of the component, at its root
+  for (Bucket& bucket : buckets) {
+    const std::vector<int>& a = bucket.members;
+    const auto whole = [&] {
+      return size[static_cast<std::size_t>(find(parent, a[0]))] == static_cast<int>(a.size());
     };
-    const auto lookup = [&](const std::int64_t* key, std::uint64_t hash) { return table[slot_of(key, hash)]; };
-    std::vector<std::int64_t> key(static_cast<std::size_t>(dims));
-    for (int i = 0; i < count; ++i) {
+    for (std::size_t p = 0; p < a.size() && !whole(); ++p) {
+      const Box& box = boxes[static_cast<std::size_t>(a[p])];
+      for (std::size_t q = p + 1; q < a.size(); ++q) {
+        const int rp = find(parent, a[p]), rq = find(parent, a[q]);
+        if (rp != rq && touching(box, boxes[static_cast<std::size_t>(a[q])], tolerance)) {
+          const auto root = static_cast<std::size_t>(std::min(rp, rq));
+          const auto joined = static_cast<std::size_t>(std::max(rp, rq));
+          parent[joined] = static_cast<int>(root);
+          size[root] += size[joined];
+        }
+      }
+    }
+    if (whole()) bucket.whole = a[0];
+  }
+  // Only offsets whose first non-zero digit is +1: each pair of neighbouring buckets is then
+  // visited from exactly one side.
+  std::vector<int> offsets;  // dims digits in -1, 0, 1 per neighbour
+  int codes = 1;
+  for (int k = 0; k < dims; ++k) codes *= 3;
+  for (int code = 0; code < codes; ++code) {
+    int rest = code, first = 0;
+    for (int k = 0; k < dims; ++k, rest /= 3) {
+      offsets.push_back(rest % 3 - 1);
+      if (first == 0) first = rest % 3 - 1;
+    }
+    if (first <= 0) offsets.resize(offsets.size() - static_cast<std::size_t>(dims));
+  }
+  std::vector<std::int64_t> probe(static_cast<std::size_t>(dims));
+  std::vector<int> near_here, near_there;  // the members that touch the other bucket's hull
+  // Which faces of a bucket its boxes can reach across: a box of the bucket above starts at or
+  // beyond the face, one of the bucket below ends before the face plus the widest box, so a
+  // neighbour in a direction none of the boxes reaches need not be looked up (half the lookups
+  // or more in a dense paving, each a cache miss). The slack covers the rounding of the keys.
+  std::vector<char> reach_up(static_cast<std::size_t>(dims)), reach_down(static_cast<std::size_t>(dims));
+  for (std::size_t b = 0; b < buckets.size(); ++b) {
+    const Bucket& bucket = buckets[b];
+    const std::int64_t* own_key = keys.data() + b * static_cast<std::size_t>(dims);
+    for (int k = 0; k < dims; ++k) {
+      const int axis = axes[static_cast<std::size_t>(k)];
+      const double face = origin(axis) + static_cast<double>(own_key[k]) * cell(axis);
+      const double slack = 1e-9 * cell(axis) + 1e-12 * std::abs(face);
+      reach_up[static_cast<std::size_t>(k)] = hull_hi[b * stride + static_cast<std::size_t>(axis)] + tolerance >=
+                                              face + cell(axis) - slack;
+      reach_down[static_cast<std::size_t>(k)] = hull_lo[b * stride + static_cast<std::size_t>(axis)] - tolerance <=
+                                                face + widest(axis) + slack;
+    }
+    for (std::size_t o = 0; o < offsets.size(); o += static_cast<std::size_t>(dims)) {
+      bool reachable = true;
+      for (int k = 0; k < dims && reachable; ++k) {
+        const int digit = offsets[o + static_cast<std::size_t>(k)];
+        reachable = digit == 0 || (digit > 0 ? reach_up : reach_down)[static_cast<std::size_t>(k)];
+      }
+      if (!reachable) continue;
       for (int k = 0; k < dims; ++k) {
-        const int axis = axes[static_cast<std::size_t>(k)];
-        key[static_cast<std::size_t>(k)] = static_cast<std::int64_t>(
-            std::floor((boxes[static_cast<std::size_t>(i)].lower(axis) - origin(axis)) / cell(axis)));
+        probe[static_cast<std::size_t>(k)] = keys[b * static_cast<std::size_t>(dims) + static_cast<std::size_t>(k)] +
+                                             offsets[o + static_cast<std::size_t>(k)];
       }
-      const std::size_t at = slot_of(key.data(), bucket_hash(key.data(), dims));
-      int found = table[at];
-      if (found < 0) {
-        found = table[at] = static_cast<int>(buckets.size());
-        buckets.emplace_back();
-        keys.insert(keys.end(), key.begin(), key.end());
+      const int found = lookup(probe.data(), bucket_hash(probe.data(), dims));
+      if (found < 0) continue;
+      const Bucket& other = buckets[static_cast<std::size_t>(found)];
+      const bool both_whole = bucket.whole >= 0 && other.whole >= 0;
+      if (both_whole && find(parent, bucket.whole) == find(parent, other.whole)) continue;
+      near_here.clear(), near_there.clear();
+      for (const int i : bucket.members) {
+        if (touches_hull(boxes[static_cast<std::size_t>(i)], static_cast<std::size_t>(found))) near_here.push_back(i);
       }
-      buckets[static_cast<std::size_t>(found)].members.push_back(i);
-    }
-    // Each bucket's hull, `all_dims` lower and upper ends per bucket: only the boxes of a bucket
-    // that touch a neighbour's hull can touch its boxes (with a tolerance as wide as the boxes, most
-    // neighbouring buckets of a wide cluster share few touching pairs, and the scans of every pair
-    // of their boxes took most of the time).
-    const std::size_t stride = static_cast<std::size_t>(all_dims);
-    std::vector<double> hull_lo(buckets.size() * stride, std::numeric_limits<double>::infinity()), hull_hi(buckets.size() * stride, -std::numeric_limits<double>::infinity());
-    for (std::size_t b = 0; b < buckets.size(); ++b) {
-      for (const int i : buckets[b].members) {
-        const Box& box = boxes[static_cast<std::size_t>(i)];
-        for (int k = 0; k < all_dims; ++k) {
-          hull_lo[b * stride + static_cast<std::size_t>(k)] = std::min(hull_lo[b * stride + static_cast<std::size_t>(k)], box.lower(k));
-          hull_hi[b * stride + static_cast<std::size_t>(k)] = std::max(hull_hi[b * stride + static_cast<std::size_t>(k)], box.upper(k));
-        }
+      if (near_here.empty()) continue;
+      for (const int i : other.members) {
+        if (touches_hull(boxes[static_cast<std::size_t>(i)], b)) near_there.push_back(i);
       }
-    }
-    const auto touches_hull = [&](const Box& box, std::size_t b) {
-      for (int k = 0; k < all_dims; ++k) {
-        if (box.lower(k) > hull_hi[b * stride + static_cast<std::size_t>(k)] + tolerance ||
-            hull_lo[b * stride + static_cast<std::size_t>(k)] > box.upper(k) + tolerance) {
-          return false;
-        }
-      }
-      return true;
-    };
-    // `whole`: both buckets already lie in one component each, so the first touching pair joins
-    // them completely and the rest need not be compared.
-    const auto join = [&](const std::vector<int>& a, const std::vector<int>& b, bool whole) {
-      for (std::size_t p = 0; p < a.size(); ++p) {
-        for (std::size_t q = 0; q < b.size(); ++q) {
-          if (find(parent, a[p]) != find(parent, b[q]) &&
-              touching(boxes[static_cast<std::size_t>(a[p])], boxes[static_cast<std::size_t>(b[q])], tolerance)) {
-            unite(parent, a[p], b[q]);
-            if (whole) return;
-          }
-        }
-      }
-    };
-    // Within a bucket: each box against the later ones, until one component holds them all
-    // (components lie within a bucket at this stage, so their sizes tell): with a tolerance as wide
-    // as the boxes the first few boxes usually join the whole bucket, which then needs no more pairs.
-    std::vector<int> size(static_cast<std::size_t>(count), 1);  // of the component, at its root
-    for (Bucket& bucket : buckets) {
-      const std::vector<int>& a = bucket.members;
-      const auto whole = [&] { return size[static_cast<std::size_t>(find(parent, a[0]))] == static_cast<int>(a.size()); };
-      for (std::size_t p = 0; p < a.size() && !whole(); ++p) {
-        for (std::size_t q = p + 1; q < a.size(); ++q) {
-          const int rp = find(parent, a[p]), rq = find(parent, a[q]);
-          if (rp != rq && touching(boxes[static_cast<std::size_t>(a[p])], boxes[static_cast<std::size_t>(a[q])], tolerance)) {
-            parent[static_cast<std::size_t>(std::max(rp, rq))] = std::min(rp, rq);
-            size[static_cast<std::size_t>(std::min(rp, rq))] += size[static_cast<std::size_t>(std::max(rp, rq))];
-          }
-        }
-      }
-      if (whole()) bucket.whole = a[0];
-    }
-    // Only offsets whose first non-zero digit is +1: each pair of neighbouring buckets is then
-    // visited from exactly one side.
-    std::vector<int> offsets;  // dims digits in -1, 0, 1 per neighbour
-    int codes = 1;
-    for (int k = 0; k < dims; ++k) codes *= 3;
-    for (int code = 0; code < codes; ++code) {
-      int rest = code, first = 0;
-      for (int k = 0; k < dims; ++k, rest /= 3) {
-        offsets.push_back(rest % 3 - 1);
-        if (first == 0) first = rest % 3 - 1;
-      }
-      if (first <= 0) offsets.resize(offsets.size() - static_cast<std::size_t>(dims));
-    }
-    std::vector<std::int64_t> probe(static_cast<std::size_t>(dims));
-    std::vector<int> near_here, near_there;  // the members that touch the other bucket's hull
-    // Which faces of a bucket its boxes can reach across: a box of the bucket above starts at or
-    // beyond the face, one of the bucket below ends before the face plus the widest box, so a
-    // neighbour in a direction none of the boxes reaches need not be looked up (half the lookups
-    // or more in a dense paving, each a cache miss). The slack covers the rounding of the keys.
-    std::vector<char> reach_up(static_cast<std::size_t>(dims)), reach_down(static_cast<std::size_t>(dims));
-    for (std::size_t b = 0; b < buckets.size(); ++b) {
-      const Bucket& bucket = buckets[b];
-      for (int k = 0; k < dims; ++k) {
-        const int axis = axes[static_cast<std::size_t>(k)];
-        const double face = origin(axis) + static_cast<double>(keys[b * static_cast<std::size_t>(dims) + static_cast<std::size_t>(k)]) * cell(axis);
-        const double slack = 1e-9 * cell(axis) + 1e-12 * std::abs(face);
-        reach_up[static_cast<std::size_t>(k)] = hull_hi[b * stride + static_cast<std::size_t>(axis)] + tolerance >= face + cell(axis) - slack;
-        reach_down[static_cast<std::size_t>(k)] = hull_lo[b * stride + static_cast<std::size_t>(axis)] - tolerance <= face + widest(axis) + slack;
-      }
-      for (std::size_t o = 0; o < offsets.size(); o += static_cast<std::size_t>(dims)) {
-        bool reachable = true;
-        for (int k = 0; k < dims && reachable; ++k) {
-          const int digit = offsets[o + static_cast<std::size_t>(k)];
-          reachable = digit == 0 || (digit > 0 ? reach_up : reach_down)[static_cast<std::size_t>(k)];
-        }
-        if (!reachable) continue;
-        for (int k = 0; k < dims; ++k) {
-          probe[static_cast<std::size_t>(k)] = keys[b * static_cast<std::size_t>(dims) + static_cast<std::size_t>(k)] +
-                                               offsets[o + static_cast<std::size_t>(k)];
-        }
-        const int found = lookup(probe.data(), bucket_hash(probe.data(), dims));
-        if (found < 0) continue;
-        const Bucket& other = buckets[static_cast<std::size_t>(found)];
-        const bool both_whole = bucket.whole >= 0 && other.whole >= 0;
-        if (both_whole && find(parent, bucket.whole) == find(parent, other.whole)) continue;
-        near_here.clear(), near_there.clear();
-        for (const int i : bucket.members) {
-          if (touches_hull(boxes[static_cast<std::size_t>(i)], static_cast<std::size_t>(found))) near_here.push_back(i);
-        }
-        if (near_here.empty()) continue;
-        for (const int i : other.members) {
-          if (touches_hull(boxes[static_cast<std::size_t>(i)], b)) near_there.push_back(i);
-        }
-        join(near_here, near_there, both_whole);
-      }
+      join(near_here, near_there, both_whole);
     }
   }
   std::vector<std::vector<int>> groups;
