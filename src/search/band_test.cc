@@ -249,24 +249,25 @@ Verdict BandTester::test(const SignalData& signal, const std::vector<ReceiverBox
   // The source that explained the signal in the parent cell often still does (sources lie within
   // the extent of receiver 1, the origin); checked here, before the search of directions, which
   // keeps the most frequent answer out of that large function.
-  if (point && point[0] * point[0] + point[1] * point[1] <= problem_.extent * problem_.extent &&
+  const bool usable = point && point[0] * point[0] + point[1] * point[1] <= problem_.extent * problem_.extent;
+  if (usable &&
       boxes_explain(signal, boxes, problem_.speed_per_unit * problem_.eps, problem_.diameter, point[0], point[1])) {
     last_x_ = point[0], last_y_ = point[1];
     return Verdict::kFeasible;
   }
-  const Verdict verdict = search(signal, boxes, witness, point);
+  const Verdict verdict = search(signal, boxes, witness, usable ? point : nullptr);
   if (point && verdict == Verdict::kFeasible) point[0] = last_x_, point[1] = last_y_;
   return verdict;
 }
 
 Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness,
                            const double* point) {
-  // Where the inherited source (test() checked it) no longer explains the signal, a few Newton
-  // steps on the emission gap usually bring it back into the child's tolerance, which spares the
-  // search of directions.
+  // Where the inherited source (within the extent; test() checked it) no longer explains the
+  // signal, a few Newton steps on the emission gap usually bring it back into the child's
+  // tolerance, which spares the search of directions.
   const double eps_len = problem_.speed_per_unit * problem_.eps;
   const double extent2 = problem_.extent * problem_.extent;
-  if (point && point[0] * point[0] + point[1] * point[1] <= extent2) {
+  if (point) {
     double x = point[0], y = point[1];
     if (mend(signal, boxes, eps_len, problem_.diameter, extent2, &x, &y)) {
       last_x_ = x, last_y_ = y;

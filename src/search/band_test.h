@@ -108,7 +108,8 @@ class BandTester {
     double t0, t1, rho0, rho1;
     kernel::EmptyReason reason;
   };
-  // test() without updating `point`.
+  // The rest of test() once the inherited source (given only if within the extent) failed: mending
+  // it, then the search of directions; does not update `point`.
   Verdict search(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* witness, const double* point);
   // Fills bands_ and members_ for the signal in double precision; returns the number of bands.
   int prepare(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* rho_max);

@@ -24,9 +24,13 @@ bool touching(const Box& a, const Box& b, double tolerance) {
   return true;
 }
 
-void unite(std::vector<int>& parent, int a, int b) {
+// Joins the components of a and b under the smaller root, which keeps the size of the union.
+void unite(std::vector<int>& parent, std::vector<int>& size, int a, int b) {
   const int ra = find(parent, a), rb = find(parent, b);
-  if (ra != rb) parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+  if (ra == rb) return;
+  const auto root = static_cast<std::size_t>(std::min(ra, rb)), joined = static_cast<std::size_t>(std::max(ra, rb));
+  parent[joined] = static_cast<int>(root);
+  size[root] += size[joined];
 }
 
 // Hash of a bucket's integer coordinates. Collisions only cost a comparison of coordinates; the
@@ -52,6 +56,7 @@ constexpr int kMaxGridDims = 7;
 std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, double tolerance) {
   const int count = static_cast<int>(boxes.size());
   std::vector<int> parent(static_cast<std::size_t>(count));
+  std::vector<int> size(static_cast<std::size_t>(count), 1);  // of each component, at its root
   std::iota(parent.begin(), parent.end(), 0);
   if (count == 0) return {};
   const int all_dims = static_cast<int>(boxes[0].lower.size());
@@ -145,7 +150,7 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
       for (std::size_t q = 0; q < b.size(); ++q) {
         if (find(parent, a[p]) != find(parent, b[q]) &&
             touching(boxes[static_cast<std::size_t>(a[p])], boxes[static_cast<std::size_t>(b[q])], tolerance)) {
-          unite(parent, a[p], b[q]);
+          unite(parent, size, a[p], b[q]);
           if (whole) return;
         }
       }
@@ -154,7 +159,6 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
   // Within a bucket: each box against the later ones, until one component holds them all
   // (components lie within a bucket at this stage, so their sizes tell): with a tolerance as wide
   // as the boxes the first few boxes usually join the whole bucket, which then needs no more pairs.
-  std::vector<int> size(static_cast<std::size_t>(count), 1);  // of the component, at its root
   for (Bucket& bucket : buckets) {
     const std::vector<int>& a = bucket.members;
     const auto whole = [&] {
@@ -163,12 +167,8 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
     for (std::size_t p = 0; p < a.size() && !whole(); ++p) {
       const Box& box = boxes[static_cast<std::size_t>(a[p])];
       for (std::size_t q = p + 1; q < a.size(); ++q) {
-        const int rp = find(parent, a[p]), rq = find(parent, a[q]);
-        if (rp != rq && touching(box, boxes[static_cast<std::size_t>(a[q])], tolerance)) {
-          const auto root = static_cast<std::size_t>(std::min(rp, rq));
-          const auto joined = static_cast<std::size_t>(std::max(rp, rq));
-          parent[joined] = static_cast<int>(root);
-          size[root] += size[joined];
+        if (find(parent, a[p]) != find(parent, a[q]) && touching(box, boxes[static_cast<std::size_t>(a[q])], tolerance)) {
+          unite(parent, size, a[p], a[q]);
         }
       }
     }
