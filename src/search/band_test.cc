@@ -319,8 +319,12 @@ Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverB
   double x, y;
   // Then the source that would explain the signal exactly with the receivers at their boxes'
   // centres, mended the same way: on exact and jittered m = 10 to 40 instances it explained the
-  // signal in a third to a half of the tests that would otherwise search directions.
-  if (centre_source(signal, boxes, &x, &y) && x * x + y * y <= extent2 &&
+  // signal in a third to a half of the tests that would otherwise search directions. Where it
+  // does not, its direction is still where the search of directions starts.
+  double start = *witness;
+  const bool centred = centre_source(signal, boxes, &x, &y);
+  if (centred) start = square_parameter(x - m[0].cx, y - m[0].cy);
+  if (centred && x * x + y * y <= extent2 &&
       (boxes_explain(signal, boxes, eps_len, problem_.diameter, x, y) ||
        mend(signal, boxes, eps_len, problem_.diameter, extent2, &x, &y))) {
     *witness = square_parameter(x - m[0].cx, y - m[0].cy);
@@ -334,9 +338,8 @@ Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverB
 
   stack_.clear();
   empty_leaves_.clear();
-  // The cone holding the inherited direction first, then its neighbours outwards: a feasible
-  // direction, if any, is most likely near the one that served the parent.
-  const double start = *witness;
+  // The cone holding that direction (else the inherited one) first, then its neighbours outwards:
+  // a feasible direction, if any, is most likely near it.
   const int home = std::clamp(static_cast<int>(start), 0, kInitialCones - 1);
   for (int k = kInitialCones - 1; k >= 0; --k) {
     // k = 0 is popped first: home, then home + 1, home - 1, home + 2, ...
