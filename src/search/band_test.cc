@@ -317,6 +317,10 @@ Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverB
   Band<double>* b = bands_.data();
 
   double x, y;
+  if (feasible_point(b, count, m, *witness, rho_max, &x, &y)) {
+    last_x_ = x, last_y_ = y;
+    return Verdict::kFeasible;
+  }
   // Then the source that would explain the signal exactly with the receivers at their boxes'
   // centres, mended the same way: on exact and jittered m = 10 to 40 instances it explained the
   // signal in a third to a half of the tests that would otherwise search directions. Where it
@@ -328,10 +332,6 @@ Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverB
       (boxes_explain(signal, boxes, eps_len, problem_.diameter, x, y) ||
        mend(signal, boxes, eps_len, problem_.diameter, extent2, &x, &y))) {
     *witness = square_parameter(x - m[0].cx, y - m[0].cy);
-    last_x_ = x, last_y_ = y;
-    return Verdict::kFeasible;
-  }
-  if (feasible_point(b, count, m, *witness, rho_max, &x, &y)) {
     last_x_ = x, last_y_ = y;
     return Verdict::kFeasible;
   }
