@@ -355,6 +355,51 @@ TEST(BandTest, MendsAnInheritedSourceThatMissesNarrowly) {
   EXPECT_GT(mended, missed * 3 / 4) << mended << " of " << missed;
 }
 
+// The centre source is the source that explains the signal exactly when the receivers sit at
+// their boxes' centres: whatever the emission time, which receiver is the focus, and how many
+// receivers (4 to 6) heard it; fewer than four do not fix it. And a test whose inherited source
+// and direction both miss finds a source that explains the signal in the boxes.
+TEST(BandTest, CentreSourceExplainsTheCentresExactly) {
+  std::mt19937 engine(23);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 4 + trial % 3;
+    std::vector<ReceiverBox> boxes;
+    for (int i = 0; i < n; ++i) boxes.push_back(point_box(unit(engine), unit(engine), 0.01 * std::abs(unit(engine))));
+    const double sx = 1.5 * unit(engine), sy = 1.5 * unit(engine), emission = 10 * unit(engine);
+    SignalData signal;
+    for (int k = 0; k < n; ++k) {
+      const int i = (k + trial) % n;  // the focus is receiver trial % n
+      signal.heard.push_back(i);
+      const ReceiverBox& b = boxes[static_cast<std::size_t>(i)];
+      signal.range.push_back(emission + std::hypot(b.cx - sx, b.cy - sy));
+      signal.time.push_back(signal.range.back());
+    }
+    double x = std::nan(""), y = std::nan("");
+    ASSERT_TRUE(search::centre_source(signal, boxes, &x, &y)) << "trial " << trial;
+    EXPECT_NEAR(x, sx, 1e-7) << "trial " << trial;
+    EXPECT_NEAR(y, sy, 1e-7) << "trial " << trial;
+    SignalData three = signal;
+    three.heard.resize(3), three.range.resize(3), three.time.resize(3);
+    EXPECT_FALSE(search::centre_source(three, boxes, &x, &y));
+  }
+
+  BandProblem problem;
+  problem.eps = 1e-9;
+  problem.extent = 3;
+  BandTester tester(problem);
+  const std::vector<ReceiverBox> boxes = {point_box(0, 0), point_box(1, 0, 1e-3), point_box(0.2, 0.9, 1e-3),
+                                          point_box(0.8, 0.7, 1e-3)};
+  const SignalData signal = signal_of({std::hypot(0.4, -1.1), std::hypot(0.6, 1.1), std::hypot(0.2, 2.0),
+                                       std::hypot(0.4, 1.8)});  // a source at (0.4, -1.1)
+  double witness = 2.5;  // a direction into the upper half plane, far from the source
+  double point[2] = {-2, 1.5};
+  ASSERT_EQ(tester.test(signal, boxes, &witness, point), Verdict::kFeasible);
+  EXPECT_TRUE(explains_in_boxes(boxes, signal, problem.eps, point[0], point[1], problem.diameter));
+  EXPECT_NEAR(point[0], 0.4, 1e-2);
+  EXPECT_NEAR(point[1], -1.1, 1e-2);
+}
+
 // A receiver box is pruned for lying beyond the extent only when certainly beyond: a box whose
 // nearest point is exactly at the extent, or closer by less than the rounding, is kept.
 TEST(BandTest, OutsideTheExtentOnlyWhenCertain) {

@@ -173,40 +173,6 @@ bool mend(const SignalData& signal, const std::vector<ReceiverBox>& boxes, doubl
   }
 }
 
-// The source that would explain the signal exactly if the receivers sat at their boxes' centres,
-// from the linear equations |C_i - S|^2 - |C_F - S|^2 = (r_F + delta_i)^2 - r_F^2 in (S, r_F)
-// (r_F = |S - C_F|, delta_i the range difference to the focus F; least squares when more than
-// three receivers besides the focus heard it). False if they do not fix it (fewer than four
-// receivers, or centres that leave the equations singular). Only a candidate: the caller checks
-// the exact condition there.
-bool centre_source(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* x, double* y) {
-  const std::size_t heard = signal.heard.size();
-  if (heard < 4) return false;
-  const ReceiverBox& focus = boxes[static_cast<std::size_t>(signal.heard[0])];
-  // Normal equations N z = v of the rows (u_x, u_y, delta) . z = (|u|^2 - delta^2) / 2, u = C_i - C_F
-  // (for three rows the same solution as the square system).
-  double n[3][3] = {}, v[3] = {};
-  for (std::size_t k = 1; k < heard; ++k) {
-    const ReceiverBox& b = boxes[static_cast<std::size_t>(signal.heard[k])];
-    const double row[3] = {b.cx - focus.cx, b.cy - focus.cy, signal.range[k] - signal.range[0]};
-    const double rhs = 0.5 * (row[0] * row[0] + row[1] * row[1] - row[2] * row[2]);
-    for (int a = 0; a < 3; ++a) {
-      v[a] += row[a] * rhs;
-      for (int c = 0; c < 3; ++c) n[a][c] += row[a] * row[c];
-    }
-  }
-  // Cramer's rule for the first two unknowns (the source's offset from the focus).
-  const double m0 = n[1][1] * n[2][2] - n[1][2] * n[2][1];
-  const double m1 = n[1][0] * n[2][2] - n[1][2] * n[2][0];
-  const double m2 = n[1][0] * n[2][1] - n[1][1] * n[2][0];
-  const double det = n[0][0] * m0 - n[0][1] * m1 + n[0][2] * m2;
-  if (!(std::abs(det) > 1e-14 * (n[0][0] * n[1][1] * n[2][2] + 1e-300))) return false;
-  const double dx = (v[0] * m0 - n[0][1] * (v[1] * n[2][2] - n[1][2] * v[2]) + n[0][2] * (v[1] * n[2][1] - n[1][1] * v[2])) / det;
-  const double dy = (n[0][0] * (v[1] * n[2][2] - n[1][2] * v[2]) - v[0] * m1 + n[0][2] * (n[1][0] * v[2] - v[1] * n[2][0])) / det;
-  *x = focus.cx + dx, *y = focus.cy + dy;
-  return std::isfinite(*x) && std::isfinite(*y);
-}
-
 // A source along direction t that satisfies the exact condition for every receiver: among a few
 // points of the stretch of rho that the focus bands allow, the first where an emission time fits.
 bool feasible_point(const Band<double>* bands, int count, const Member<double>* members, double t,
@@ -269,6 +235,34 @@ bool cone_is_empty(const Band<double>* bands, int count, const Member<double>* m
 
 }  // namespace
 
+bool centre_source(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* x, double* y) {
+  const std::size_t heard = signal.heard.size();
+  if (heard < 4) return false;
+  const ReceiverBox& focus = boxes[static_cast<std::size_t>(signal.heard[0])];
+  // Normal equations N z = v of the rows (u_x, u_y, delta) . z = (|u|^2 - delta^2) / 2, u = C_i - C_F
+  // (for three rows the same solution as the square system).
+  double n[3][3] = {}, v[3] = {};
+  for (std::size_t k = 1; k < heard; ++k) {
+    const ReceiverBox& b = boxes[static_cast<std::size_t>(signal.heard[k])];
+    const double row[3] = {b.cx - focus.cx, b.cy - focus.cy, signal.range[k] - signal.range[0]};
+    const double rhs = 0.5 * (row[0] * row[0] + row[1] * row[1] - row[2] * row[2]);
+    for (int a = 0; a < 3; ++a) {
+      v[a] += row[a] * rhs;
+      for (int c = 0; c < 3; ++c) n[a][c] += row[a] * row[c];
+    }
+  }
+  // Cramer's rule for the first two unknowns (the source's offset from the focus).
+  const double m0 = n[1][1] * n[2][2] - n[1][2] * n[2][1];
+  const double m1 = n[1][0] * n[2][2] - n[1][2] * n[2][0];
+  const double m2 = n[1][0] * n[2][1] - n[1][1] * n[2][0];
+  const double det = n[0][0] * m0 - n[0][1] * m1 + n[0][2] * m2;
+  if (!(std::abs(det) > 1e-14 * (n[0][0] * n[1][1] * n[2][2] + 1e-300))) return false;
+  const double dx = (v[0] * m0 - n[0][1] * (v[1] * n[2][2] - n[1][2] * v[2]) + n[0][2] * (v[1] * n[2][1] - n[1][1] * v[2])) / det;
+  const double dy = (n[0][0] * (v[1] * n[2][2] - n[1][2] * v[2]) - v[0] * m1 + n[0][2] * (n[1][0] * v[2] - v[1] * n[2][0])) / det;
+  *x = focus.cx + dx, *y = focus.cy + dy;
+  return std::isfinite(*x) && std::isfinite(*y);
+}
+
 int BandTester::prepare(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* rho_max) {
   const std::size_t heard = signal.heard.size();
   if (bands_.size() < heard) bands_.resize(heard), members_.resize(heard);
@@ -327,11 +321,11 @@ Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverB
   // does not, its direction is still where the search of directions starts.
   double start = *witness;
   const bool centred = centre_source(signal, boxes, &x, &y);
-  if (centred) start = square_parameter(x - m[0].cx, y - m[0].cy);
+  if (centred && (x != m[0].cx || y != m[0].cy)) start = square_parameter(x - m[0].cx, y - m[0].cy);
   if (centred && x * x + y * y <= extent2 &&
       (boxes_explain(signal, boxes, eps_len, problem_.diameter, x, y) ||
        mend(signal, boxes, eps_len, problem_.diameter, extent2, &x, &y))) {
-    *witness = square_parameter(x - m[0].cx, y - m[0].cy);
+    if (x != m[0].cx || y != m[0].cy) *witness = square_parameter(x - m[0].cx, y - m[0].cy);
     last_x_ = x, last_y_ = y;
     return Verdict::kFeasible;
   }

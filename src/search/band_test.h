@@ -57,6 +57,14 @@ enum class Verdict {
   kUnknown,   // neither could be shown within the cone depth limit: keep the box
 };
 
+// The source that would explain the signal exactly if the receivers sat at their boxes' centres,
+// from the linear equations |C_i - S|^2 - |C_F - S|^2 = (r_F + delta_i)^2 - r_F^2 in (S, r_F)
+// (F the focus, the first receiver that heard it; r_F = |S - C_F|, delta_i the range difference
+// to the focus; least squares when more than three receivers besides the focus heard it). False
+// if they do not fix it (fewer than four receivers, or centres that leave the equations
+// singular). Only a candidate for a feasible verdict: the caller checks the exact condition.
+bool centre_source(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double* x, double* y);
+
 // Scratch space and the last proof of emptiness; one per thread.
 class BandTester {
  public:
