@@ -200,11 +200,8 @@ RefineSummary refine_configuration(const Instance& instance, Configuration* conf
   RefineSummary summary;
   summary.initial_cost = summary.final_cost = cost_of(instance, c);
   double lambda = options.initial_lambda;
-  Eigen::MatrixXd jacobian;  // dense, but solved by blocks (damped_step)
+  Eigen::MatrixXd jacobian;
   Eigen::VectorXd residual;
-  // Unit weights: damped_step then solves (N + lambda diag N) step = -J^T r, N = J^T J, by
-  // eliminating each signal's block. The dense normal equations took most of a search's time
-  // after its exploration at m = 40 (125 unknowns; 20 to 60 ms of 35 to 90 ms, 2 threads).
   const Eigen::VectorXd unit = Eigen::VectorXd::Ones(residuals.rows());
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     residuals.evaluate(c, &residual, &jacobian);

@@ -319,13 +319,17 @@ Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverB
   // centres, mended the same way: on exact and jittered m = 10 to 40 instances it explained the
   // signal in a third to a half of the tests that would otherwise search directions. Where it
   // does not, its direction is still where the search of directions starts.
+  // The direction parameter of (px, py) seen from the focus; `otherwise` at the focus itself.
+  const auto direction_of = [m](double px, double py, double otherwise) {
+    return px != m[0].cx || py != m[0].cy ? square_parameter(px - m[0].cx, py - m[0].cy) : otherwise;
+  };
   double start = *witness;
   const bool centred = centre_source(signal, boxes, &x, &y);
-  if (centred && (x != m[0].cx || y != m[0].cy)) start = square_parameter(x - m[0].cx, y - m[0].cy);
+  if (centred) start = direction_of(x, y, start);
   if (centred && x * x + y * y <= extent2 &&
       (boxes_explain(signal, boxes, eps_len, problem_.diameter, x, y) ||
        mend(signal, boxes, eps_len, problem_.diameter, extent2, &x, &y))) {
-    if (x != m[0].cx || y != m[0].cy) *witness = square_parameter(x - m[0].cx, y - m[0].cy);
+    *witness = direction_of(x, y, *witness);
     last_x_ = x, last_y_ = y;
     return Verdict::kFeasible;
   }
