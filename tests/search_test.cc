@@ -616,6 +616,54 @@ TEST(Narrowing, KeepsTheTruthAndShrinksCellsAroundIt) {
   EXPECT_EQ(narrow(c, &lo, &hi), search::Narrowing::kEmpty);
 }
 
+// At the best fit's own eps (a local L-infinity optimum of jittered data, where six signals are
+// each explained only by a sliver of sources), narrowing keeps that configuration in every cell
+// around it; a hundredth below it, a small cell around it is proven empty by the receivers'
+// conditions together, which no signal alone excludes there (the test of each signal keeps it).
+TEST(Narrowing, ProvesCellsEmptyJustBelowTheBestFit) {
+  SimulationOptions options;
+  options.signals = 20;
+  options.seed = 20001;
+  options.uniform_noise = 5e-4;
+  const Simulation s = simulate(options);
+  Configuration best = s.truth;
+  const MinimaxSummary fit = refine_max_residual(s.instance, &best);
+  ASSERT_LT(fit.final_max, 0.7 * fit.initial_max);
+  const Eigen::VectorXd optimum = truth_coordinates(best);
+  NarrowingCase c = narrowing_case(20001, 5e-4);
+
+  std::mt19937_64 random(3);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  c.problem.eps = fit.final_max * (1 + 1e-9);
+  for (const double radius : {1e-3, 1e-4, 1e-5, 1e-6}) {
+    for (int trial = 0; trial < 3; ++trial) {
+      std::vector<double> lo(5), hi(5);
+      for (std::size_t k = 0; k < 5; ++k) {
+        const double centre = optimum(static_cast<Eigen::Index>(k)) + 0.9 * radius * unit(random);
+        lo[k] = centre - radius, hi[k] = centre + radius;
+      }
+      ASSERT_NE(narrow(c, &lo, &hi), search::Narrowing::kEmpty) << "radius " << radius;
+      for (std::size_t k = 0; k < 5; ++k) {
+        EXPECT_LE(lo[k], optimum(static_cast<Eigen::Index>(k))) << "radius " << radius;
+        EXPECT_GE(hi[k], optimum(static_cast<Eigen::Index>(k))) << "radius " << radius;
+      }
+    }
+  }
+
+  c.problem.eps = 0.99 * fit.final_max;
+  std::vector<double> lo(5), hi(5);
+  for (std::size_t k = 0; k < 5; ++k) {
+    lo[k] = optimum(static_cast<Eigen::Index>(k)) - 1e-5, hi[k] = optimum(static_cast<Eigen::Index>(k)) + 1e-5;
+  }
+  BandTester tester(c.problem);
+  const std::vector<ReceiverBox> boxes = cell_boxes(lo, hi, 4);
+  for (const SignalData& signal : c.signals) {
+    double witness = 0.5;
+    EXPECT_EQ(tester.test(signal, boxes, &witness), Verdict::kFeasible);
+  }
+  EXPECT_EQ(narrow(c, &lo, &hi), search::Narrowing::kEmpty);
+}
+
 // The unit-disc setup with 20 signals and exact times, and a search of it at `width`.
 Simulation twenty_signals(std::uint64_t seed) {
   SimulationOptions options;
@@ -1166,6 +1214,31 @@ TEST(BestFit, BracketsTheOptimumOfJitteredData) {
                             verified_explains(s.instance, cluster.representative.configuration, fit.eps_hi));
   }
   EXPECT_TRUE(verified);
+}
+
+// Just below the best fit, narrowing every small cell (as fit_eps's probes do) proves the data
+// unexplainable in a few thousand nodes; backing off where a round gains nothing (the default,
+// which saves time where solutions are) leaves the proof unfinished many times later.
+TEST(BestFit, PersistentNarrowingProvesJustBelowTheOptimum) {
+  SimulationOptions options;
+  options.signals = 8;
+  options.seed = 8001;
+  options.uniform_noise = 5e-4;
+  const Simulation s = simulate(options);
+  Configuration best = s.truth;
+  const double eps_hi = refine_max_residual(s.instance, &best).final_max;
+  ASSERT_TRUE(verify_configuration(s.instance, best, eps_hi * (1 + 1e-9)).pass);
+  SearchOptions search;
+  search.eps = 0.99 * eps_hi;
+  search.width = 0.25 * (eps_hi - *search.eps);
+  search.threads = 1;
+  search.max_nodes = 40000;
+  search.narrow_persistently = true;
+  const SearchResult persistent = search_receivers(s.instance, search);
+  EXPECT_EQ(persistent.status, SearchStatus::kInfeasible) << persistent.brief_report();
+  search.narrow_persistently = false;
+  const SearchResult backing_off = search_receivers(s.instance, search);
+  EXPECT_EQ(backing_off.status, SearchStatus::kIncomplete) << backing_off.brief_report();
 }
 
 // max_seconds bounds the whole bracketing, not each search: with a gap it cannot close (1e-9)

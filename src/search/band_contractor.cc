@@ -20,6 +20,11 @@ bool intersect(Interval* a, const Interval& b) {
   return true;
 }
 
+// Reweightings per consistency check of the receiver rows (check_rows), and how often the
+// weights are tried as a certificate.
+constexpr int kLawsonRounds = 40;
+constexpr int kLawsonCheckEvery = 8;
+
 double middle(const Interval& a) { return std::clamp(0.5 * a.inf() + 0.5 * a.sup(), a.inf(), a.sup()); }
 
 
@@ -63,6 +68,120 @@ void precondition(const Eigen::MatrixXd& p, const std::vector<Interval>& a, cons
       (*beta)[l] += weight * b[r];
     }
   }
+}
+
+// True if the stacked receiver rows [a_r] . dm in [b_r] are proven to leave no dm in its box.
+// The certificate: weights y on the rows. Whatever y is, every dm the rows allow has
+// (sum_r y_r [a_r]) . dm in sum_r y_r [b_r]; both sides are evaluated in intervals over the box, so
+// only that check is certified, not the weights. They come from Lawson's reweighted least squares
+// for the Chebyshev problem of the rows' midpoints, each scaled by its half-width, with the box's
+// half-widths as rows too: the weights tend to that problem's dual multipliers, and y_r is the
+// weight times the residual's sign over the half-width. It gives up as soon as an iterate fits
+// every midpoint row and the box (no y exists for the midpoints then).
+bool rows_are_empty(const std::vector<Interval>& a, const std::vector<Interval>& b, const std::vector<Interval>& dm) {
+  const std::size_t rows = b.size(), d = dm.size();
+  if (rows <= 1) return false;
+  const auto total = static_cast<Eigen::Index>(rows + d);
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(total, static_cast<Eigen::Index>(d));
+  Eigen::VectorXd target = Eigen::VectorXd::Zero(total);
+  std::vector<double> half(rows);
+  for (std::size_t r = 0; r < rows; ++r) {
+    half[r] = 0.5 * (b[r].sup() - b[r].inf());
+    if (!(half[r] > 0) || !std::isfinite(half[r])) return false;
+    double moved = 0;  // the rows over x = dm - its middle
+    for (std::size_t k = 0; k < d; ++k) {
+      const double coefficient = middle(a[r * d + k]);
+      g(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(k)) = coefficient / half[r];
+      moved += coefficient * middle(dm[k]);
+    }
+    target(static_cast<Eigen::Index>(r)) = (middle(b[r]) - moved) / half[r];
+  }
+  for (std::size_t k = 0; k < d; ++k) {
+    const double box = 0.5 * (dm[k].sup() - dm[k].inf());
+    if (!(box > 0)) return false;
+    g(static_cast<Eigen::Index>(rows + k), static_cast<Eigen::Index>(k)) = 1 / box;
+  }
+  auto certified_empty = [&](const Eigen::VectorXd& weight, const Eigen::VectorXd& residual) {
+    std::vector<Interval> coefficient(d, Interval(0));
+    Interval rhs(0);
+    for (std::size_t r = 0; r < rows; ++r) {
+      const auto ri = static_cast<Eigen::Index>(r);
+      const double y = weight(ri) * (residual(ri) > 0 ? 1 : -1) / half[r];
+      for (std::size_t k = 0; k < d; ++k) coefficient[k] += y * a[r * d + k];
+      rhs += y * b[r];
+    }
+    Interval lhs(0);
+    for (std::size_t k = 0; k < d; ++k) lhs += coefficient[k] * dm[k];
+    return lhs.sup() < rhs.inf() || rhs.sup() < lhs.inf();
+  };
+  Eigen::VectorXd weight = Eigen::VectorXd::Constant(total, 1.0 / static_cast<double>(total));
+  for (int round = 1; round <= kLawsonRounds; ++round) {
+    const Eigen::MatrixXd normal = g.transpose() * weight.asDiagonal() * g;
+    const Eigen::VectorXd x = normal.ldlt().solve(g.transpose() * weight.asDiagonal() * target);
+    if (!x.allFinite()) return false;
+    const Eigen::VectorXd residual = g * x - target;
+    if (residual.cwiseAbs().maxCoeff() <= 1) return false;
+    const Eigen::VectorXd next = weight.cwiseProduct(residual.cwiseAbs());
+    const double sum = next.sum();
+    if (!(sum > 0)) return false;
+    weight = next / sum;
+    if (round % kLawsonCheckEvery == 0 && certified_empty(weight, residual)) return true;
+  }
+  return false;
+}
+
+// Gauss-Seidel rows for a system of d + 1 rows in d unknowns, [J] x in [rhs], preconditioned
+// not by the pseudo-inverse p but, per unknown and end, by the row y = p_l + alpha v (v the left
+// null vector of the centre matrix) whose bound on that end is least: the pseudo-inverse bounds
+// the parallelepiped of all d + 1 slabs, while near a signal's best fit the slabs cut each other
+// down to a sliver that only such a row sees (the dual of the linear program for that bound).
+// Any y gives a valid row, so only the double choice of alpha is heuristic. False: empty.
+bool dual_rows(const Eigen::MatrixXd& p, const Eigen::MatrixXd& centre, const std::vector<Interval>& jacobian,
+               const std::vector<Interval>& rhs, std::vector<Interval>* x) {
+  const Eigen::Index k = centre.rows(), d = centre.cols();
+  if (k != d + 1) return true;
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(centre);
+  const Eigen::VectorXd v = qr.householderQ() * Eigen::VectorXd::Unit(k, d);
+  std::vector<double> c(static_cast<std::size_t>(k)), h(c);
+  for (Eigen::Index q = 0; q < k; ++q) {
+    const Interval& r = rhs[static_cast<std::size_t>(q)];
+    c[static_cast<std::size_t>(q)] = middle(r), h[static_cast<std::size_t>(q)] = 0.5 * (r.sup() - r.inf());
+  }
+  for (Eigen::Index l = 0; l < d; ++l) {
+    for (const double side : {1.0, -1.0}) {
+      // The bound side * sum_q y_q c_q + sum_q |y_q| h_q is convex and piecewise linear in alpha:
+      // least at a breakpoint.
+      auto bound = [&](double alpha) {
+        double sum = 0;
+        for (Eigen::Index q = 0; q < k; ++q) {
+          const double y = p(l, q) + alpha * v(q);
+          sum += side * y * c[static_cast<std::size_t>(q)] + std::abs(y) * h[static_cast<std::size_t>(q)];
+        }
+        return sum;
+      };
+      double best_alpha = 0, best = bound(0);
+      for (Eigen::Index q = 0; q < k; ++q) {
+        if (v(q) == 0) continue;
+        const double alpha = -p(l, q) / v(q);
+        if (const double value = bound(alpha); value < best) best = value, best_alpha = alpha;
+      }
+      if (best_alpha == 0) continue;  // the pseudo-inverse row, already applied
+      std::vector<Interval> g(static_cast<std::size_t>(d), Interval(0));
+      Interval t(0);
+      for (Eigen::Index q = 0; q < k; ++q) {
+        const double y = p(l, q) + best_alpha * v(q);
+        for (Eigen::Index col = 0; col < d; ++col) g[static_cast<std::size_t>(col)] += y * jacobian[static_cast<std::size_t>(q * d + col)];
+        t += y * rhs[static_cast<std::size_t>(q)];
+      }
+      const Interval& diagonal = g[static_cast<std::size_t>(l)];
+      if (!(diagonal.inf() > 0 || diagonal.sup() < 0)) continue;
+      for (Eigen::Index col = 0; col < d; ++col) {
+        if (col != l) t -= g[static_cast<std::size_t>(col)] * (*x)[static_cast<std::size_t>(col)];
+      }
+      if (!intersect(&(*x)[static_cast<std::size_t>(l)], t / diagonal)) return false;
+    }
+  }
+  return true;
 }
 
 Eigen::MatrixXd middles(const std::vector<Interval>& a, std::size_t rows, std::size_t cols) {
@@ -147,6 +266,7 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
   }
   if (terms.empty()) return Narrowing::kSame;
 
+
   // The receivers: one condition per left null vector of each signal's source Jacobian.
   std::vector<Interval> a, b;  // K x d (row-major) and K
   for (const Linearized& t : terms) {
@@ -193,6 +313,7 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
       if (!gauss_seidel(g, beta, &dm)) return Narrowing::kEmpty;
     }
   }
+  if (rows_are_empty(a, b, dm)) return Narrowing::kEmpty;
   Narrowing outcome = Narrowing::kSame;
   for (std::size_t k = 0; k < d; ++k) {
     const Interval now = dm[k] + centre[k];
@@ -219,6 +340,7 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
     std::vector<Interval> g, beta, offsets{t.dsx, t.dsy, t.dw};
     precondition(p, jacobian, rhs, 3, &g, &beta);
     if (!gauss_seidel(g, beta, &offsets)) return Narrowing::kEmpty;
+    if (!dual_rows(p, t.centre, jacobian, rhs, &offsets)) return Narrowing::kEmpty;
     PlaneBox& region = (*regions)[t.signal];
     const Interval sx = offsets[0] + t.sx0, sy = offsets[1] + t.sy0;
     const PlaneBox narrowed{std::max(region.x_lo, sx.inf()), std::min(region.x_hi, sx.sup()),

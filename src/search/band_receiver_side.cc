@@ -127,6 +127,7 @@ class BandReceiverSide : public Side {
   const std::vector<SignalData>& signals() const { return signals_; }
   int n() const { return n_; }
   bool narrows() const { return options_.narrow; }
+  bool narrows_persistently() const { return options_.narrow_persistently; }
   bool smears() const { return options_.smear; }
 
  private:
@@ -224,8 +225,9 @@ bool BandCellTest::narrow(Cell& cell) {
     }
     side_.receiver_boxes(cell.lo, cell.hi, &boxes_);
     if (outcome == Narrowing::kSame || width_sum() > kEnoughShrink * before) {
-      // Little gained: try again only once the cell is several times smaller.
-      if (round == 0) cell.witness.back() = radius / kBackOff;
+      // Little gained: try again only once the cell is several times smaller (unless asked to
+      // persist, SearchOptions::narrow_persistently).
+      if (round == 0 && !side_.narrows_persistently()) cell.witness.back() = radius / kBackOff;
       break;
     }
   }

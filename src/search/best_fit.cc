@@ -131,9 +131,9 @@ BestFitResult fit_eps(const Instance& instance, const BestFitOptions& options) {
   };
   double ceiling = fit.eps_hi;  // probes at or above it were stopped by a limit (or eps_hi)
   enum class Probe { kDecided, kStopped, kUndecided };
-  auto probe_at = [&](double probe, double share, bool narrow) {
+  search.narrow_persistently = true;  // the probes below eps_hi are expected to be infeasible
+  auto probe_at = [&](double probe, double share) {
     double width = width_for(probe);
-    search.narrow = narrow;
     for (int attempt = 0; attempt < 2; ++attempt, width /= 16) {
       SearchResult low = run(probe, width, share);
       if (low.status == SearchStatus::kInfeasible) {
@@ -164,18 +164,17 @@ BestFitResult fit_eps(const Instance& instance, const BestFitOptions& options) {
   // The first proof far below the optimum costs about as much as the search that verified
   // (most of it is the tree above the cells the bands can prune), so it may use all the time left.
   while (fit.eps_lo == 0 && fit.searches < options.max_searches && time_left()) {
-    if (probe_at(probe, 1, options.search.narrow) != Probe::kDecided) return fit;
+    if (probe_at(probe, 1) != Probe::kDecided) return fit;
     probe /= 4;
     if (probe < 1e-300) break;
   }
   // Geometric bisection of [eps_lo, ceiling], the ceiling being eps_hi unless a probe was stopped.
-  // These probes search without narrowing: it collapses cells around solutions, and just below
-  // eps* there are none (on seed 20001 at 0.89 eps* it emptied 1,090 of the 19,034 cells it was
-  // tried on while the bands emptied 364,000; the proof took 4.8 s without it against 10.2 s).
-  // The first probes keep it: on exact data it decides the probe at rounding level at once.
+  // Every probe narrows its small cells persistently: just below eps* the receivers' conditions
+  // together empty cells that no signal alone excludes (band_contractor.h), and a cell one round
+  // cannot empty is often emptied a few bisections later.
   while (fit.eps_lo > 0 && ceiling - fit.eps_lo > options.relative_gap * ceiling &&
          fit.searches < options.max_searches && time_left()) {
-    if (probe_at(std::sqrt(fit.eps_lo * ceiling), 0.5, false) == Probe::kUndecided) break;
+    if (probe_at(std::sqrt(fit.eps_lo * ceiling), 0.5) == Probe::kUndecided) break;
   }
   fit.bracketed = fit.eps_lo > 0 && fit.eps_hi >= fit.eps_lo;
   const double gap = fit.eps_hi > 0 ? (fit.eps_hi - fit.eps_lo) / fit.eps_hi : 0;

@@ -338,7 +338,7 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   const bool by_default = options.strategy == SearchStrategy::kDefault;
   const std::unique_ptr<search::Side> side =
       make_side(instance, result.side, result.eps, result.extent,
-                {by_default && options.narrow, by_default && options.smear,
+                {by_default && options.narrow, options.narrow_persistently, by_default && options.smear,
                  by_default ? extent.diameter : std::numeric_limits<double>::infinity()});
   result.variables = reordered ? search::ordered_variable_names(order) : side->variables();
 
