@@ -400,6 +400,42 @@ TEST(BandTest, CentreSourceExplainsTheCentresExactly) {
   EXPECT_NEAR(point[1], -1.1, 1e-2);
 }
 
+// A source region computed within a known enclosure searches only the directions and distances
+// that reach it: it still holds the source wherever the enclosure does, in every direction from
+// the focus (also across t = 0, below and to the right of it), and an enclosure on the far side
+// leaves nothing.
+TEST(BandTest, SourceRegionWithinAKnownEnclosure) {
+  BandProblem problem;
+  problem.eps = 1e-6;
+  problem.extent = 4;
+  BandTester tester(problem);
+  const std::vector<ReceiverBox> boxes = {point_box(0, 0), point_box(1, 0, 1e-3), point_box(0.2, 0.9, 1e-3),
+                                          point_box(0.8, 0.7, 1e-3)};
+  int found = 0;
+  for (int k = 0; k < 64; ++k) {
+    const double angle = 2 * std::numbers::pi * (k + 0.5) / 64;
+    const double sx = 1.7 * std::cos(angle), sy = 1.7 * std::sin(angle);
+    std::vector<double> times;
+    for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy));
+    const SignalData signal = signal_of(times);
+    search::PlaneBox region;
+    if (tester.source_region(signal, boxes, &region) != search::RegionVerdict::kFound) continue;
+    ++found;
+    EXPECT_TRUE(region.x_lo <= sx && sx <= region.x_hi && region.y_lo <= sy && sy <= region.y_hi) << "k " << k;
+    for (const double half : {0.5, 0.05, 1e-3}) {
+      const search::PlaneBox within{sx - half, sx + half, sy - half, sy + half};
+      search::PlaneBox narrow;
+      ASSERT_EQ(tester.source_region(signal, boxes, &narrow, &within), search::RegionVerdict::kFound) << "k " << k;
+      EXPECT_TRUE(narrow.x_lo <= sx && sx <= narrow.x_hi && narrow.y_lo <= sy && sy <= narrow.y_hi)
+          << "k " << k << " half " << half;
+    }
+    const search::PlaneBox opposite{-sx - 0.05, -sx + 0.05, -sy - 0.05, -sy + 0.05};
+    search::PlaneBox none;
+    EXPECT_NE(tester.source_region(signal, boxes, &none, &opposite), search::RegionVerdict::kFound) << "k " << k;
+  }
+  EXPECT_GE(found, 48);
+}
+
 // A receiver box is pruned for lying beyond the extent only when certainly beyond: a box whose
 // nearest point is exactly at the extent, or closer by less than the rounding, is kept.
 TEST(BandTest, OutsideTheExtentOnlyWhenCertain) {

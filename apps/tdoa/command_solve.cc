@@ -32,6 +32,7 @@ struct SolveArguments {
   int threads = 0;
   std::string strategy = "default";
   bool no_narrow = false;
+  bool narrow_persistently = false;
   bool no_smear = false;
   bool no_resolve = false;
   bool keep_order = false;
@@ -134,6 +135,9 @@ Run add_solve_command(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "receivers", "senders"}))->capture_default_str();
   command->add_flag("--no-narrow", a->no_narrow,
                    "Default strategy: bisection only, without narrowing cells by interval Newton steps");
+  command->add_flag("--narrow-persistently", a->narrow_persistently,
+                   "Default strategy: narrow every small cell, also below one where a round gained nothing "
+                   "(as --eps auto does below the best fit, to prove an eps infeasible)");
   command->add_flag("--no-smear", a->no_smear,
                    "Default strategy: always bisect the widest coordinate, not where the signals' conditions "
                    "vary most");
@@ -171,6 +175,7 @@ Run add_solve_command(CLI::App& app) {
     options.threads = a->threads;
     options.strategy = a->strategy == "paper" ? SearchStrategy::kPaper : SearchStrategy::kDefault;
     options.narrow = !a->no_narrow;
+    options.narrow_persistently = a->narrow_persistently;
     options.smear = !a->no_smear;
     options.resolve = !a->no_resolve;
     options.reorder = !a->keep_order;

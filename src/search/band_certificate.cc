@@ -124,17 +124,20 @@ RegionVerdict BandTester::certify_region(const SignalData& signal, const std::ve
   const IntervalSignal s = interval_signal(problem_, signal, boxes);
   PlaneBox hull{kernel::kInfinity, -kernel::kInfinity, kernel::kInfinity, -kernel::kInfinity};
   // Adds the sector of a cone unless the intervals prove it empty.
-  auto add = [&](double t0, double t1) {
+  auto add = [&](double t0, double t1, double rho0, double rho1) {
     double box[4];
-    if (!kernel::cone_sector<IntervalOps, Interval>(s.bands, s.count, s.members, t0, t1, 0.0, s.rho_max, box)) return;
+    if (!kernel::cone_sector<IntervalOps, Interval>(s.bands, s.count, s.members, t0, t1, rho0, std::min(rho1, s.rho_max),
+                                                    box)) {
+      return;
+    }
     if (kernel::spread_is_empty<IntervalOps, Interval>(s.members, s.count + 1, box[0], box[1], box[2], box[3])) return;
     hull.x_lo = std::min(hull.x_lo, box[0]), hull.x_hi = std::max(hull.x_hi, box[1]);
     hull.y_lo = std::min(hull.y_lo, box[2]), hull.y_hi = std::max(hull.y_hi, box[3]);
   };
-  for (const Cone& leaf : open_leaves_) add(leaf.t0, leaf.t1);
+  for (const Cone& leaf : open_leaves_) add(leaf.t0, leaf.t1, leaf.rho0, leaf.rho1);
   // An empty cone the intervals cannot decide adds its sector: the region stays an enclosure.
   recheck_empty(s, members_.data(), empty_leaves_, [&add](const ConePiece& piece) {
-    add(piece.t0, piece.t1);
+    add(piece.t0, piece.t1, piece.rho0, piece.rho1);
     return true;
   });
   // Sources lie within the extent of receiver 1, the origin.

@@ -205,7 +205,8 @@ bool BandCellTest::narrow(Cell& cell) {
       region = {stored[0], stored[1], stored[2], stored[3]};
       if (!std::isnan(region.x_lo) && !(radius * kRefreshRegions <= stored[4])) continue;
       PlaneBox fresh;
-      const RegionVerdict verdict = tester_.source_region(signals[j], boxes_, &fresh);
+      const RegionVerdict verdict =
+          tester_.source_region(signals[j], boxes_, &fresh, std::isnan(region.x_lo) ? nullptr : &region);
       if (verdict == RegionVerdict::kEmpty) return false;
       stored[4] = radius;
       if (verdict == RegionVerdict::kFound) {

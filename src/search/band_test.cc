@@ -391,8 +391,47 @@ Verdict BandTester::search(const SignalData& signal, const std::vector<ReceiverB
   return Verdict::kEmpty;
 }
 
+bool BandTester::cones_towards(const PlaneBox& within, double fx, double fy) {
+  // The directions from the focus to the box span its corners' (less than half a turn when the
+  // focus lies outside it), the distances its nearest and farthest points. Both are widened far
+  // beyond their rounding (a few units in the last place), so the cones cover every direction
+  // and distance to the box; a cone never crosses a corner of the square (band_kernel.h).
+  if (!(within.x_lo <= within.x_hi && within.y_lo <= within.y_hi)) return false;
+  const double gx = std::max({within.x_lo - fx, fx - within.x_hi, 0.0});
+  const double gy = std::max({within.y_lo - fy, fy - within.y_hi, 0.0});
+  const double near = std::sqrt(gx * gx + gy * gy);
+  const double size = std::max(within.x_hi - within.x_lo, within.y_hi - within.y_lo);
+  if (!(near > 1e-6 * size) || !std::isfinite(near + size)) return false;  // the focus is at or in the box
+  const double fx_far = std::max(within.x_hi - fx, fx - within.x_lo), fy_far = std::max(within.y_hi - fy, fy - within.y_lo);
+  const double far = std::sqrt(fx_far * fx_far + fy_far * fy_far);
+  double t[4];
+  const double xs[2] = {within.x_lo, within.x_hi}, ys[2] = {within.y_lo, within.y_hi};
+  for (int k = 0; k < 4; ++k) t[k] = square_parameter(xs[k & 1] - fx, ys[k >> 1] - fy);
+  double lo = *std::min_element(t, t + 4), hi = *std::max_element(t, t + 4);
+  if (hi - lo > 4) {  // the box straddles t = 0: count the small parameters a turn later
+    for (double& value : t) value += value < 4 ? 8 : 0;
+    lo = *std::min_element(t, t + 4), hi = *std::max_element(t, t + 4);
+  }
+  constexpr double kSlack = 1e-9;
+  lo -= kSlack, hi += kSlack;
+  const double rho0 = std::max(0.0, near * (1 - 1e-12) - 1e-300), rho1 = far * (1 + 1e-12);
+  if (hi - lo >= 4) return false;
+  // Split at the corners of the square (integer parameters), a turn taken modulo 8.
+  std::vector<Cone> cones;
+  for (double start = lo; start < hi;) {
+    const double end = std::min(hi, std::floor(start) + 1);
+    double t0 = start, t1 = end;
+    if (t0 < 0) t0 += 8, t1 += 8;
+    if (t0 >= 8) t0 -= 8, t1 -= 8;
+    cones.push_back({t0, t1, kLinearFromDepth, rho0, rho1});
+    start = end;
+  }
+  for (auto cone = cones.rbegin(); cone != cones.rend(); ++cone) stack_.push_back(*cone);
+  return true;
+}
+
 RegionVerdict BandTester::source_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes,
-                                        PlaneBox* region) {
+                                        PlaneBox* region, const PlaneBox* within) {
   double rho_max;
   const int count = prepare(signal, boxes, &rho_max);
   Band<double>* b = bands_.data();
@@ -404,23 +443,29 @@ RegionVerdict BandTester::source_region(const SignalData& signal, const std::vec
   stack_.clear();
   empty_leaves_.clear();
   open_leaves_.clear();
-  for (int c = kInitialCones - 1; c >= 0; --c) stack_.push_back({c * 1.0, c + 1.0, 0});
+  int max_depth = kMaxConeDepth;
+  if (within == nullptr || !cones_towards(*within, m[0].cx, m[0].cy)) {
+    for (int c = kInitialCones - 1; c >= 0; --c) stack_.push_back({c * 1.0, c + 1.0, 0});
+  } else {
+    max_depth += kLinearFromDepth;  // the cones start narrow: as deep again below them
+  }
   while (!stack_.empty()) {
     const Cone cone = stack_.back();
     stack_.pop_back();
     double box[4];
     double candidate[2];
     kernel::EmptyReason reason;
-    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, 0, rho_max, box, nullptr, candidate, &reason)) {
+    if (cone_is_empty(b, count, m, cone.t0, cone.t1, cone.depth, cone.rho0, std::min(cone.rho1, rho_max), box,
+                      nullptr, candidate, &reason)) {
       empty_leaves_.push_back({cone.t0, cone.t1, cone.rho0, cone.rho1, reason});
       continue;
     }
     const double reach = std::max({std::abs(box[0] - m[0].cx), std::abs(box[1] - m[0].cx),
                                    std::abs(box[2] - m[0].cy), std::abs(box[3] - m[0].cy)});
-    if (cone.depth < kMaxConeDepth && (cone.t1 - cone.t0) * reach > 2 * scale) {
+    if (cone.depth < max_depth && (cone.t1 - cone.t0) * reach > 2 * scale) {
       const double middle = 0.5 * (cone.t0 + cone.t1);
-      stack_.push_back({middle, cone.t1, cone.depth + 1});
-      stack_.push_back({cone.t0, middle, cone.depth + 1});
+      stack_.push_back({middle, cone.t1, cone.depth + 1, cone.rho0, cone.rho1});
+      stack_.push_back({cone.t0, middle, cone.depth + 1, cone.rho0, cone.rho1});
       continue;
     }
     open_leaves_.push_back(cone);

@@ -90,8 +90,11 @@ class BandTester {
   // Encloses every source position that explains `signal` for some receiver positions in their
   // boxes: the cones of a double-precision pass (split until their sectors are about as wide as
   // the receiver boxes), each re-bounded in interval arithmetic; the empty cones are re-certified,
-  // and one that fails adds its sector instead.
-  RegionVerdict source_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes, PlaneBox* region);
+  // and one that fails adds its sector instead. `within`, if given, is an enclosure known already
+  // (from an enclosing cell, whose feasible sources include this one's): only the directions and
+  // distances from the focus that reach it are searched, which spares re-proving the rest empty.
+  RegionVerdict source_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes, PlaneBox* region,
+                              const PlaneBox* within = nullptr);
 
   // A source position along direction `t` (from the focus) for which an emission time fits every
   // receiver within its tolerance (c eps + box radius), if the test finds one. Used to build
@@ -110,6 +113,9 @@ class BandTester {
     int depth;
     double rho0 = 0, rho1 = kernel::kInfinity;
   };
+  // Pushes the cones from the focus (fx, fy) that reach `within` onto the stack; false (nothing
+  // pushed) where the focus lies at or in it.
+  bool cones_towards(const PlaneBox& within, double fx, double fy);
   // A cone of a proof of emptiness, and the step that emptied it, which its certificate re-checks
   // first.
   struct EmptyCone {
