@@ -68,10 +68,11 @@ struct SearchOptions {
   // Default strategy, TDOA receiver side: narrow cells by certified interval Newton steps before
   // splitting them (off: bisection alone, to measure what narrowing gains).
   bool narrow = true;
-  // With `narrow`: keep narrowing every small cell. By default a cell where a round gains
-  // nothing leaves its subtree unnarrowed until it is 16 times smaller, which saves time where
-  // solutions are; in a search expected to prove infeasibility just below the optimal eps (the
-  // probes of fit_eps), the cells one round cannot empty are emptied a few bisections later.
+  // With `narrow`: keep narrowing every small cell, down to the width. By default a cell where a
+  // round gains nothing leaves its subtree unnarrowed until it is 16 times smaller, and cells
+  // within 16 times the width are only bisected, which saves time where solutions are; in a
+  // search expected to prove infeasibility just below the optimal eps (the probes of fit_eps),
+  // the cells one round cannot empty are emptied a few bisections later.
   bool narrow_persistently = false;
   // Default strategy, TDOA receiver side: bisect the coordinate along which the signals'
   // conditions on the receivers vary most over the cell (smear), among those at least a quarter

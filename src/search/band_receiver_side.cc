@@ -170,7 +170,8 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
     if (tester_.certify_last_empty(signals[j], boxes_)) return false;
     ++*uncertified;
   }
-  if (side_.narrows() && half_width(cell) <= cell.witness.back() && half_width(cell) >= kNarrowAboveWidths * width_) {
+  if (side_.narrows() && half_width(cell) <= cell.witness.back() &&
+      (side_.narrows_persistently() || half_width(cell) >= kNarrowAboveWidths * width_)) {
     return narrow(cell);
   }
   return true;
