@@ -266,7 +266,6 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
   }
   if (terms.empty()) return Narrowing::kSame;
 
-
   // The receivers: one condition per left null vector of each signal's source Jacobian.
   std::vector<Interval> a, b;  // K x d (row-major) and K
   for (const Linearized& t : terms) {

@@ -414,7 +414,7 @@ bool BandTester::cones_towards(const PlaneBox& within, double fx, double fy) {
   }
   constexpr double kSlack = 1e-9;
   lo -= kSlack, hi += kSlack;
-  const double rho0 = std::max(0.0, near * (1 - 1e-12) - 1e-300), rho1 = far * (1 + 1e-12);
+  const double rho0 = near * (1 - 1e-12), rho1 = far * (1 + 1e-12);
   if (hi - lo >= 4) return false;
   // Split at the corners of the square (integer parameters), a turn taken modulo 8.
   std::vector<Cone> cones;
