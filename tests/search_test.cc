@@ -569,6 +569,15 @@ struct NarrowingCase {
   Eigen::VectorXd truth;
 };
 
+// The unit-disc setup with times jittered uniformly within +-5e-4.
+Simulation jittered_unit_disc(int signals, std::uint64_t seed) {
+  SimulationOptions options;
+  options.signals = signals;
+  options.seed = seed;
+  options.uniform_noise = 5e-4;
+  return simulate(options);
+}
+
 NarrowingCase narrowing_case(std::uint64_t seed, double noise) {
   SimulationOptions options;
   options.signals = 20;
@@ -657,11 +666,7 @@ TEST(Narrowing, KeepsTheTruthAndShrinksCellsAroundIt) {
 // around it; a hundredth below it, a small cell around it is proven empty by the receivers'
 // conditions together, which no signal alone excludes there (the test of each signal keeps it).
 TEST(Narrowing, ProvesCellsEmptyJustBelowTheBestFit) {
-  SimulationOptions options;
-  options.signals = 20;
-  options.seed = 20001;
-  options.uniform_noise = 5e-4;
-  const Simulation s = simulate(options);
+  const Simulation s = jittered_unit_disc(20, 20001);
   Configuration best = s.truth;
   const MinimaxSummary fit = refine_max_residual(s.instance, &best);
   ASSERT_LT(fit.final_max, 0.7 * fit.initial_max);
@@ -1256,11 +1261,7 @@ TEST(BestFit, BracketsTheOptimumOfJitteredData) {
 // unexplainable in a few thousand nodes; backing off where a round gains nothing (the default,
 // which saves time where solutions are) leaves the proof unfinished many times later.
 TEST(BestFit, PersistentNarrowingProvesJustBelowTheOptimum) {
-  SimulationOptions options;
-  options.signals = 8;
-  options.seed = 8001;
-  options.uniform_noise = 5e-4;
-  const Simulation s = simulate(options);
+  const Simulation s = jittered_unit_disc(8, 8001);
   Configuration best = s.truth;
   const double eps_hi = refine_max_residual(s.instance, &best).final_max;
   ASSERT_TRUE(verify_configuration(s.instance, best, eps_hi * (1 + 1e-9)).pass);
