@@ -20,7 +20,7 @@ bool intersect(Interval* a, const Interval& b) {
   return true;
 }
 
-// Reweightings per consistency check of the receiver rows (check_rows), and how often the
+// Reweightings per consistency check of the receiver rows (rows_are_empty), and how often the
 // weights are tried as a certificate.
 constexpr int kLawsonRounds = 40;
 constexpr int kLawsonCheckEvery = 8;
