@@ -359,6 +359,11 @@ TEST(BandTest, MendsAnInheritedSourceThatMissesNarrowly) {
 // their boxes' centres: whatever the emission time, which receiver is the focus, and how many
 // receivers (4 to 6) heard it; fewer than four do not fix it. And a test whose inherited source
 // and direction both miss finds a source that explains the signal in the boxes.
+// Receiver 1 at the origin and three boxes of radius 1e-3 around it.
+std::vector<ReceiverBox> four_small_boxes() {
+  return {point_box(0, 0), point_box(1, 0, 1e-3), point_box(0.2, 0.9, 1e-3), point_box(0.8, 0.7, 1e-3)};
+}
+
 TEST(BandTest, CentreSourceExplainsTheCentresExactly) {
   std::mt19937 engine(23);
   std::uniform_real_distribution<double> unit(-1, 1);
@@ -388,8 +393,7 @@ TEST(BandTest, CentreSourceExplainsTheCentresExactly) {
   problem.eps = 1e-9;
   problem.extent = 3;
   BandTester tester(problem);
-  const std::vector<ReceiverBox> boxes = {point_box(0, 0), point_box(1, 0, 1e-3), point_box(0.2, 0.9, 1e-3),
-                                          point_box(0.8, 0.7, 1e-3)};
+  const std::vector<ReceiverBox> boxes = four_small_boxes();
   const SignalData signal = signal_of({std::hypot(0.4, -1.1), std::hypot(0.6, 1.1), std::hypot(0.2, 2.0),
                                        std::hypot(0.4, 1.8)});  // a source at (0.4, -1.1)
   double witness = 2.5;  // a direction into the upper half plane, far from the source
@@ -409,8 +413,7 @@ TEST(BandTest, SourceRegionWithinAKnownEnclosure) {
   problem.eps = 1e-6;
   problem.extent = 4;
   BandTester tester(problem);
-  const std::vector<ReceiverBox> boxes = {point_box(0, 0), point_box(1, 0, 1e-3), point_box(0.2, 0.9, 1e-3),
-                                          point_box(0.8, 0.7, 1e-3)};
+  const std::vector<ReceiverBox> boxes = four_small_boxes();
   int found = 0;
   for (int k = 0; k < 64; ++k) {
     const double angle = 2 * std::numbers::pi * (k + 0.5) / 64;

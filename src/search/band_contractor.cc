@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 
 namespace tdoa::search {
@@ -147,6 +148,7 @@ bool dual_rows(const Eigen::MatrixXd& p, const Eigen::MatrixXd& centre, const st
     const Interval& r = rhs[static_cast<std::size_t>(q)];
     c[static_cast<std::size_t>(q)] = middle(r), h[static_cast<std::size_t>(q)] = 0.5 * (r.sup() - r.inf());
   }
+  std::vector<Interval> g(static_cast<std::size_t>(d));
   for (Eigen::Index l = 0; l < d; ++l) {
     for (const double side : {1.0, -1.0}) {
       // The bound side * sum_q y_q c_q + sum_q |y_q| h_q is convex and piecewise linear in alpha:
@@ -166,7 +168,7 @@ bool dual_rows(const Eigen::MatrixXd& p, const Eigen::MatrixXd& centre, const st
         if (const double value = bound(alpha); value < best) best = value, best_alpha = alpha;
       }
       if (best_alpha == 0) continue;  // the pseudo-inverse row, already applied
-      std::vector<Interval> g(static_cast<std::size_t>(d), Interval(0));
+      std::fill(g.begin(), g.end(), Interval(0));
       Interval t(0);
       for (Eigen::Index q = 0; q < k; ++q) {
         const double y = p(l, q) + best_alpha * v(q);

@@ -10,9 +10,12 @@
 // A left null vector v of the centre's Jacobian in (S_j, w_j) leaves one linear condition on the
 // receivers per vector: v.[J_M] (M - M0) in v.([-c eps, c eps] - e(z0)) - v.[J_Sw] (Sw - Sw0),
 // where the last term is second order. Stacked over signals, preconditioned by the centre
-// matrix's pseudo-inverse and solved by Gauss-Seidel, they narrow the cell; the same form in
-// (S_j, w_j) then narrows each source. All of it is interval arithmetic under protected rounding,
-// so a narrowed (or emptied) cell is a certified statement; the preconditioners are any doubles.
+// matrix's pseudo-inverse and solved by Gauss-Seidel, they narrow the cell, and checked together
+// (a Farkas certificate: weighted sums of the rows that no point of the cell satisfies), they
+// empty cells where the signals contradict each other though each alone is explainable. The same
+// form in (S_j, w_j) then narrows each source, also by the dual rows that see where a signal's
+// slabs cut each other to a sliver. All of it is interval arithmetic under protected rounding, so
+// a narrowed (or emptied) cell is a certified statement; preconditioners and weights are any doubles.
 #pragma once
 
 #include "search/band_test.h"

@@ -416,17 +416,18 @@ bool BandTester::cones_towards(const PlaneBox& within, double fx, double fy) {
   lo -= kSlack, hi += kSlack;
   const double rho0 = near * (1 - 1e-12), rho1 = far * (1 + 1e-12);
   if (hi - lo >= 4) return false;
-  // Split at the corners of the square (integer parameters), a turn taken modulo 8.
-  std::vector<Cone> cones;
+  // Split at the corners of the square (integer parameters), a turn taken modulo 8; the first
+  // cone ends on top of the stack.
+  const std::size_t below = stack_.size();
   for (double start = lo; start < hi;) {
     const double end = std::min(hi, std::floor(start) + 1);
     double t0 = start, t1 = end;
     if (t0 < 0) t0 += 8, t1 += 8;
     if (t0 >= 8) t0 -= 8, t1 -= 8;
-    cones.push_back({t0, t1, kLinearFromDepth, rho0, rho1});
+    stack_.push_back({t0, t1, kLinearFromDepth, rho0, rho1});
     start = end;
   }
-  for (auto cone = cones.rbegin(); cone != cones.rend(); ++cone) stack_.push_back(*cone);
+  std::reverse(stack_.begin() + static_cast<std::ptrdiff_t>(below), stack_.end());
   return true;
 }
 
