@@ -1281,6 +1281,21 @@ TEST(BestFit, PersistentNarrowingProvesJustBelowTheOptimum) {
   EXPECT_EQ(backing_off.status, SearchStatus::kIncomplete) << backing_off.brief_report();
 }
 
+// fit_eps's probes narrow persistently: with each search held to 40,000 nodes they bracket the
+// m = 8 instance above to a relative gap of 0.005 (the probe at 0.99 of eps_hi alone takes
+// about 185,000 nodes when narrowing backs off).
+TEST(BestFit, ProbesNarrowPersistently) {
+  const Simulation s = jittered_unit_disc(8, 8001);
+  BestFitOptions fit_options;
+  fit_options.search.width = 1e-3;
+  fit_options.search.threads = 1;
+  fit_options.search.max_nodes = 40000;
+  fit_options.relative_gap = 0.005;
+  const BestFitResult fit = fit_eps(s.instance, fit_options);
+  EXPECT_TRUE(fit.closed) << fit.message;
+  EXPECT_LE((fit.eps_hi - fit.eps_lo) / fit.eps_hi, 0.005) << fit.message;
+}
+
 // max_seconds bounds the whole bracketing, not each search: with a gap it cannot close (1e-9)
 // and searches enough for a minute or more of ever finer probes, a 1 s budget ends it within a
 // few seconds, with the bracket proven so far and the reason. (Applied per search, as before
