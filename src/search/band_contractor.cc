@@ -5,8 +5,6 @@
 #include "search/interval.h"
 #include "search/search_side.h"
 
-#include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 
@@ -29,15 +27,134 @@ constexpr int kLawsonCheckEvery = 8;
 double middle(const Interval& a) { return std::clamp(0.5 * a.inf() + 0.5 * a.sup(), a.inf(), a.sup()); }
 
 
-// One signal linearized over the cell: e_i = |M_i - S| + w - d_i for its heard receivers.
+// Small dense linear algebra for the preconditioners and weights, on row-major arrays in
+// scratch space that stops allocating once it has grown. Any doubles are sound there, so normal
+// equations with a tiny ridge stand in for orthogonal decompositions (the dynamic Eigen ones took
+// most of the narrowing's time in allocations).
+
+// Cholesky factor L (lower triangle, in place) of the symmetric d x d matrix a, with a ridge of
+// 1e-12 of its largest diagonal entry so that a singular matrix still factors (a pseudo-inverse
+// then leaves the null directions alone); false if not finite.
+bool cholesky(double* a, std::size_t d) {
+  double largest = 0;
+  for (std::size_t k = 0; k < d; ++k) largest = std::max(largest, a[k * d + k]);
+  if (!(largest > 0) || !std::isfinite(largest)) return false;
+  const double ridge = 1e-12 * largest;
+  for (std::size_t j = 0; j < d; ++j) {
+    double diagonal = a[j * d + j] + ridge;
+    for (std::size_t k = 0; k < j; ++k) diagonal -= a[j * d + k] * a[j * d + k];
+    if (!(diagonal > 0)) return false;
+    const double root = std::sqrt(diagonal);
+    a[j * d + j] = root;
+    for (std::size_t i = j + 1; i < d; ++i) {
+      double sum = a[i * d + j];
+      for (std::size_t k = 0; k < j; ++k) sum -= a[i * d + k] * a[j * d + k];
+      a[i * d + j] = sum / root;
+    }
+  }
+  return true;
+}
+
+// Solves L L^T x = b in place for the factor of cholesky().
+void cholesky_solve(const double* l, std::size_t d, double* b) {
+  for (std::size_t i = 0; i < d; ++i) {
+    double sum = b[i];
+    for (std::size_t k = 0; k < i; ++k) sum -= l[i * d + k] * b[k];
+    b[i] = sum / l[i * d + i];
+  }
+  for (std::size_t i = d; i-- > 0;) {
+    double sum = b[i];
+    for (std::size_t k = i + 1; k < d; ++k) sum -= l[k * d + i] * b[k];
+    b[i] = sum / l[i * d + i];
+  }
+}
+
+// The pseudo-inverse p (cols x rows, row-major) of the rows x cols matrix a (row-major), from the
+// normal equations; `normal` is cols x cols scratch. False if it is not finite.
+bool pseudo_inverse(const double* a, std::size_t rows, std::size_t cols, double* p, double* normal) {
+  std::fill(normal, normal + cols * cols, 0.0);
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t i = 0; i < cols; ++i) {
+      for (std::size_t k = 0; k <= i; ++k) normal[i * cols + k] += a[r * cols + i] * a[r * cols + k];
+    }
+  }
+  if (!cholesky(normal, cols)) return false;
+  double column[16];  // cols <= 2n - 3; larger systems go through the heap
+  std::vector<double> wide(cols > 16 ? cols : 0);
+  double* x = cols > 16 ? wide.data() : column;
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t i = 0; i < cols; ++i) x[i] = a[r * cols + i];
+    cholesky_solve(normal, cols, x);
+    for (std::size_t i = 0; i < cols; ++i) {
+      if (!std::isfinite(x[i])) return false;
+      p[i * rows + r] = x[i];
+    }
+  }
+  return true;
+}
+
+// An orthonormal basis of the left null space of the k x 3 matrix j (row-major, k > 3; destroyed):
+// the last k - 3 columns of Q of its Householder QR, written as k - 3 rows of k to `null`.
+// `reflectors` is 3k scratch.
+void left_null_vectors(double* j, std::size_t k, double* null, double* reflectors) {
+  double beta[3];
+  for (std::size_t c = 0; c < 3; ++c) {
+    double* v = reflectors + c * k;
+    double norm2 = 0;
+    for (std::size_t r = c; r < k; ++r) norm2 += j[r * 3 + c] * j[r * 3 + c];
+    const double alpha = -std::copysign(std::sqrt(norm2), j[c * 3 + c]);
+    double length2 = 0;
+    for (std::size_t r = 0; r < k; ++r) {
+      v[r] = r < c ? 0 : (r == c ? j[c * 3 + c] - alpha : j[r * 3 + c]);
+      length2 += v[r] * v[r];
+    }
+    beta[c] = length2 > 0 ? 2 / length2 : 0;
+    for (std::size_t col = c; col < 3; ++col) {
+      double dot = 0;
+      for (std::size_t r = c; r < k; ++r) dot += v[r] * j[r * 3 + col];
+      dot *= beta[c];
+      for (std::size_t r = c; r < k; ++r) j[r * 3 + col] -= dot * v[r];
+    }
+  }
+  for (std::size_t q = 3; q < k; ++q) {
+    double* x = null + (q - 3) * k;
+    std::fill(x, x + k, 0.0);
+    x[q] = 1;
+    for (std::size_t c = 3; c-- > 0;) {  // Q e_q = H0 H1 H2 e_q
+      const double* v = reflectors + c * k;
+      double dot = 0;
+      for (std::size_t r = c; r < k; ++r) dot += v[r] * x[r];
+      dot *= beta[c];
+      for (std::size_t r = c; r < k; ++r) x[r] -= dot * v[r];
+    }
+  }
+}
+
+// One signal linearized over the cell: e_i = |M_i - S| + w - d_i for its heard receivers, entries
+// [first, first + count) of the scratch arrays.
 struct Linearized {
-  std::size_t signal = 0;
-  std::vector<int> receivers;
-  std::vector<Interval> ux, uy;  // (M_i - S) / |M_i - S| over the boxes: d e_i / d M_i
-  std::vector<Interval> e0;      // e_i at the centre
-  Interval dsx, dsy, dw;         // the source and emission boxes less their centres
+  std::size_t signal = 0, first = 0, count = 0;
+  Interval dsx, dsy, dw;  // the source and emission boxes less their centres
   double sx0 = 0, sy0 = 0, w0 = 0;
-  Eigen::MatrixXd centre;        // d e / d (Sx, Sy, w) at the centre, k x 3 (preconditioning only)
+  bool inverted = false;  // the pseudo-inverse of the centre matrix exists
+};
+
+// The narrowing's working arrays, per thread.
+struct Scratch {
+  std::vector<Interval> mx, my;
+  std::vector<double> m0x, m0y, centre;
+  std::vector<Linearized> terms;
+  // Per entry of every term: receiver, (M_i - S) / |M_i - S| over the boxes (d e_i / d M_i), e_i
+  // at the centre; per term, 3 rows per entry of the centre's d e / d (Sx, Sy, w) (row-major,
+  // count x 3), its pseudo-inverse (3 x count) and left null vectors ((count - 3) x count).
+  std::vector<int> receiver;
+  std::vector<Interval> ux, uy, e0;
+  std::vector<double> jc, pinv, null;
+  std::vector<std::size_t> jc_at, pinv_at, null_at;
+  std::vector<double> work, normal;
+  std::vector<Interval> a, b, dm, g, beta, jacobian, rhs, offsets, row, coefficient;
+  std::vector<double> weighted, p;
+  std::vector<double> lg, target, half, weight, residual, x;
 };
 
 // Gauss-Seidel on G x = beta (intervals, G close to the identity), narrowing x; false if empty.
@@ -55,15 +172,16 @@ bool gauss_seidel(const std::vector<Interval>& g, const std::vector<Interval>& b
   return true;
 }
 
-// G = P [A] and beta = P [b] for a double P (d x K), intervals A (K x d, row-major) and b (K).
-void precondition(const Eigen::MatrixXd& p, const std::vector<Interval>& a, const std::vector<Interval>& b,
-                  std::size_t d, std::vector<Interval>* g, std::vector<Interval>* beta) {
+// G = P [A] and beta = P [b] for a double P (d x K, row-major), intervals A (K x d, row-major)
+// and b (K).
+void precondition(const double* p, const std::vector<Interval>& a, const std::vector<Interval>& b, std::size_t d,
+                  std::vector<Interval>* g, std::vector<Interval>* beta) {
   const std::size_t rows = b.size();
   g->assign(d * d, Interval(0));
   beta->assign(d, Interval(0));
   for (std::size_t l = 0; l < d; ++l) {
     for (std::size_t r = 0; r < rows; ++r) {
-      const double weight = p(static_cast<Eigen::Index>(l), static_cast<Eigen::Index>(r));
+      const double weight = p[l * rows + r];
       if (weight == 0) continue;
       for (std::size_t c = 0; c < d; ++c) (*g)[l * d + c] += weight * a[r * d + c];
       (*beta)[l] += weight * b[r];
@@ -79,106 +197,128 @@ void precondition(const Eigen::MatrixXd& p, const std::vector<Interval>& a, cons
 // half-widths as rows too: the weights tend to that problem's dual multipliers, and y_r is the
 // weight times the residual's sign over the half-width. It gives up as soon as an iterate fits
 // every midpoint row and the box (no y exists for the midpoints then).
-bool rows_are_empty(const std::vector<Interval>& a, const std::vector<Interval>& b, const std::vector<Interval>& dm) {
+bool rows_are_empty(const std::vector<Interval>& a, const std::vector<Interval>& b, const std::vector<Interval>& dm,
+                    Scratch& s) {
   const std::size_t rows = b.size(), d = dm.size();
   if (rows <= 1) return false;
-  const auto total = static_cast<Eigen::Index>(rows + d);
-  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(total, static_cast<Eigen::Index>(d));
-  Eigen::VectorXd target = Eigen::VectorXd::Zero(total);
-  std::vector<double> half(rows);
+  const std::size_t total = rows + d;
+  std::vector<double>& g = s.lg;  // total x d, row-major
+  g.assign(total * d, 0.0);
+  s.target.assign(total, 0.0);
+  s.half.resize(rows);
   for (std::size_t r = 0; r < rows; ++r) {
-    half[r] = 0.5 * (b[r].sup() - b[r].inf());
-    if (!(half[r] > 0) || !std::isfinite(half[r])) return false;
+    s.half[r] = 0.5 * (b[r].sup() - b[r].inf());
+    if (!(s.half[r] > 0) || !std::isfinite(s.half[r])) return false;
     double moved = 0;  // the rows over x = dm - its middle
     for (std::size_t k = 0; k < d; ++k) {
       const double coefficient = middle(a[r * d + k]);
-      g(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(k)) = coefficient / half[r];
+      g[r * d + k] = coefficient / s.half[r];
       moved += coefficient * middle(dm[k]);
     }
-    target(static_cast<Eigen::Index>(r)) = (middle(b[r]) - moved) / half[r];
+    s.target[r] = (middle(b[r]) - moved) / s.half[r];
   }
   for (std::size_t k = 0; k < d; ++k) {
     const double box = 0.5 * (dm[k].sup() - dm[k].inf());
     if (!(box > 0)) return false;
-    g(static_cast<Eigen::Index>(rows + k), static_cast<Eigen::Index>(k)) = 1 / box;
+    g[(rows + k) * d + k] = 1 / box;
   }
-  auto certified_empty = [&](const Eigen::VectorXd& weight, const Eigen::VectorXd& residual) {
-    std::vector<Interval> coefficient(d, Interval(0));
+  auto certified_empty = [&] {
+    s.coefficient.assign(d, Interval(0));
     Interval rhs(0);
     for (std::size_t r = 0; r < rows; ++r) {
-      const auto ri = static_cast<Eigen::Index>(r);
-      const double y = weight(ri) * (residual(ri) > 0 ? 1 : -1) / half[r];
-      for (std::size_t k = 0; k < d; ++k) coefficient[k] += y * a[r * d + k];
+      const double y = s.weight[r] * (s.residual[r] > 0 ? 1 : -1) / s.half[r];
+      for (std::size_t k = 0; k < d; ++k) s.coefficient[k] += y * a[r * d + k];
       rhs += y * b[r];
     }
     Interval lhs(0);
-    for (std::size_t k = 0; k < d; ++k) lhs += coefficient[k] * dm[k];
+    for (std::size_t k = 0; k < d; ++k) lhs += s.coefficient[k] * dm[k];
     return lhs.sup() < rhs.inf() || rhs.sup() < lhs.inf();
   };
-  Eigen::VectorXd weight = Eigen::VectorXd::Constant(total, 1.0 / static_cast<double>(total));
+  s.weight.assign(total, 1.0 / static_cast<double>(total));
+  s.residual.resize(total);
+  s.x.resize(d);
+  s.normal.resize(d * d);
   for (int round = 1; round <= kLawsonRounds; ++round) {
-    const Eigen::MatrixXd normal = g.transpose() * weight.asDiagonal() * g;
-    const Eigen::VectorXd x = normal.ldlt().solve(g.transpose() * weight.asDiagonal() * target);
-    if (!x.allFinite()) return false;
-    const Eigen::VectorXd residual = g * x - target;
-    if (residual.cwiseAbs().maxCoeff() <= 1) return false;
-    const Eigen::VectorXd next = weight.cwiseProduct(residual.cwiseAbs());
-    const double sum = next.sum();
+    // The weighted normal equations (g^T W g) x = g^T W target.
+    std::fill(s.normal.begin(), s.normal.end(), 0.0);
+    std::fill(s.x.begin(), s.x.end(), 0.0);
+    for (std::size_t r = 0; r < total; ++r) {
+      const double w = s.weight[r];
+      const double* row = g.data() + r * d;
+      for (std::size_t i = 0; i < d; ++i) {
+        if (row[i] == 0) continue;
+        const double wi = w * row[i];
+        for (std::size_t k = 0; k <= i; ++k) s.normal[i * d + k] += wi * row[k];
+        s.x[i] += wi * s.target[r];
+      }
+    }
+    if (!cholesky(s.normal.data(), d)) return false;
+    cholesky_solve(s.normal.data(), d, s.x.data());
+    double worst = 0, sum = 0;
+    for (std::size_t r = 0; r < total; ++r) {
+      double value = -s.target[r];
+      for (std::size_t k = 0; k < d; ++k) value += g[r * d + k] * s.x[k];
+      if (!std::isfinite(value)) return false;
+      s.residual[r] = value;
+      worst = std::max(worst, std::abs(value));
+    }
+    if (worst <= 1) return false;
+    for (std::size_t r = 0; r < total; ++r) {
+      s.weight[r] *= std::abs(s.residual[r]);
+      sum += s.weight[r];
+    }
     if (!(sum > 0)) return false;
-    weight = next / sum;
-    if (round % kLawsonCheckEvery == 0 && certified_empty(weight, residual)) return true;
+    for (double& w : s.weight) w /= sum;
+    if (round % kLawsonCheckEvery == 0 && certified_empty()) return true;
   }
   return false;
 }
 
-// Gauss-Seidel rows for a system of d + 1 rows in d unknowns, [J] x in [rhs], preconditioned
-// not by the pseudo-inverse p but, per unknown and end, by the row y = p_l + alpha v (v the left
-// null vector of the centre matrix) whose bound on that end is least: the pseudo-inverse bounds
-// the parallelepiped of all d + 1 slabs, while near a signal's best fit the slabs cut each other
-// down to a sliver that only such a row sees (the dual of the linear program for that bound).
-// Any y gives a valid row, so only the double choice of alpha is heuristic. False: empty.
-bool dual_rows(const Eigen::MatrixXd& p, const Eigen::MatrixXd& centre, const std::vector<Interval>& jacobian,
+// Gauss-Seidel rows for a system of 4 rows in 3 unknowns, [J] x in [rhs], preconditioned not by
+// the pseudo-inverse p (3 x 4, row-major) but, per unknown and end, by the row y = p_l + alpha v
+// (v the left null vector of the centre matrix) whose bound on that end is least: the
+// pseudo-inverse bounds the parallelepiped of all four slabs, while near a signal's best fit the
+// slabs cut each other down to a sliver that only such a row sees (the dual of the linear program
+// for that bound). Any y gives a valid row, so only the double choice of alpha is heuristic.
+// False: empty.
+bool dual_rows(const double* p, const double* v, const std::vector<Interval>& jacobian,
                const std::vector<Interval>& rhs, std::vector<Interval>* x) {
-  const Eigen::Index k = centre.rows(), d = centre.cols();
-  if (k != d + 1) return true;
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(centre);
-  const Eigen::VectorXd v = qr.householderQ() * Eigen::VectorXd::Unit(k, d);
-  std::vector<double> c(static_cast<std::size_t>(k)), h(c);
-  for (Eigen::Index q = 0; q < k; ++q) {
+  constexpr int k = 4, d = 3;
+  double c[k], h[k];
+  for (int q = 0; q < k; ++q) {
     const Interval& r = rhs[static_cast<std::size_t>(q)];
-    c[static_cast<std::size_t>(q)] = middle(r), h[static_cast<std::size_t>(q)] = 0.5 * (r.sup() - r.inf());
+    c[q] = middle(r), h[q] = 0.5 * (r.sup() - r.inf());
   }
-  std::vector<Interval> g(static_cast<std::size_t>(d));
-  for (Eigen::Index l = 0; l < d; ++l) {
+  for (int l = 0; l < d; ++l) {
     for (const double side : {1.0, -1.0}) {
       // The bound side * sum_q y_q c_q + sum_q |y_q| h_q is convex and piecewise linear in alpha:
       // least at a breakpoint.
       auto bound = [&](double alpha) {
         double sum = 0;
-        for (Eigen::Index q = 0; q < k; ++q) {
-          const double y = p(l, q) + alpha * v(q);
-          sum += side * y * c[static_cast<std::size_t>(q)] + std::abs(y) * h[static_cast<std::size_t>(q)];
+        for (int q = 0; q < k; ++q) {
+          const double y = p[l * k + q] + alpha * v[q];
+          sum += side * y * c[q] + std::abs(y) * h[q];
         }
         return sum;
       };
       double best_alpha = 0, best = bound(0);
-      for (Eigen::Index q = 0; q < k; ++q) {
-        if (v(q) == 0) continue;
-        const double alpha = -p(l, q) / v(q);
+      for (int q = 0; q < k; ++q) {
+        if (v[q] == 0) continue;
+        const double alpha = -p[l * k + q] / v[q];
         if (const double value = bound(alpha); value < best) best = value, best_alpha = alpha;
       }
       if (best_alpha == 0) continue;  // the pseudo-inverse row, already applied
-      std::fill(g.begin(), g.end(), Interval(0));
+      Interval g[d] = {Interval(0), Interval(0), Interval(0)};
       Interval t(0);
-      for (Eigen::Index q = 0; q < k; ++q) {
-        const double y = p(l, q) + best_alpha * v(q);
-        for (Eigen::Index col = 0; col < d; ++col) g[static_cast<std::size_t>(col)] += y * jacobian[static_cast<std::size_t>(q * d + col)];
+      for (int q = 0; q < k; ++q) {
+        const double y = p[l * k + q] + best_alpha * v[q];
+        for (int col = 0; col < d; ++col) g[col] += y * jacobian[static_cast<std::size_t>(q * d + col)];
         t += y * rhs[static_cast<std::size_t>(q)];
       }
-      const Interval& diagonal = g[static_cast<std::size_t>(l)];
+      const Interval& diagonal = g[l];
       if (!(diagonal.inf() > 0 || diagonal.sup() < 0)) continue;
-      for (Eigen::Index col = 0; col < d; ++col) {
-        if (col != l) t -= g[static_cast<std::size_t>(col)] * (*x)[static_cast<std::size_t>(col)];
+      for (int col = 0; col < d; ++col) {
+        if (col != l) t -= g[col] * (*x)[static_cast<std::size_t>(col)];
       }
       if (!intersect(&(*x)[static_cast<std::size_t>(l)], t / diagonal)) return false;
     }
@@ -186,18 +326,11 @@ bool dual_rows(const Eigen::MatrixXd& p, const Eigen::MatrixXd& centre, const st
   return true;
 }
 
-Eigen::MatrixXd middles(const std::vector<Interval>& a, std::size_t rows, std::size_t cols) {
-  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
-  for (std::size_t r = 0; r < rows; ++r) {
-    for (std::size_t c = 0; c < cols; ++c) m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = middle(a[r * cols + c]);
-  }
-  return m;
-}
-
 }  // namespace
 
 Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>& signals, int n,
                       std::vector<double>* lo, std::vector<double>* hi, std::vector<PlaneBox>* regions) {
+  thread_local Scratch s;
   CGAL::Protect_FPU_rounding<true> protect;
   const Interval c = speed_per_unit(problem);
   const double tolerance = (c * Interval(problem.eps)).sup();
@@ -205,24 +338,26 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
   const std::size_t d = lo->size();
 
   // The receivers' boxes and centres.
-  std::vector<Interval> mx(static_cast<std::size_t>(n), Interval(0)), my(mx);
-  std::vector<double> m0x(static_cast<std::size_t>(n), 0.0), m0y(m0x);
-  std::vector<double> centre(d);
-  for (std::size_t k = 0; k < d; ++k) centre[k] = middle(Interval((*lo)[k], (*hi)[k]));
+  s.mx.assign(static_cast<std::size_t>(n), Interval(0)), s.my.assign(static_cast<std::size_t>(n), Interval(0));
+  s.m0x.assign(static_cast<std::size_t>(n), 0.0), s.m0y.assign(static_cast<std::size_t>(n), 0.0);
+  s.centre.resize(d);
+  for (std::size_t k = 0; k < d; ++k) s.centre[k] = middle(Interval((*lo)[k], (*hi)[k]));
   for (int i = 0; i < n; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     if (gauge_x_index(i) >= 0) {
       const auto k = static_cast<std::size_t>(gauge_x_index(i));
-      mx[ui] = Interval((*lo)[k], (*hi)[k]), m0x[ui] = centre[k];
+      s.mx[ui] = Interval((*lo)[k], (*hi)[k]), s.m0x[ui] = s.centre[k];
     }
     if (gauge_y_index(i) >= 0) {
       const auto k = static_cast<std::size_t>(gauge_y_index(i));
-      my[ui] = Interval((*lo)[k], (*hi)[k]), m0y[ui] = centre[k];
+      s.my[ui] = Interval((*lo)[k], (*hi)[k]), s.m0y[ui] = s.centre[k];
     }
   }
 
   // Linearize every signal that has a source region.
-  std::vector<Linearized> terms;
+  s.terms.clear();
+  s.receiver.clear(), s.ux.clear(), s.uy.clear(), s.e0.clear();
+  s.jc.clear(), s.pinv.clear(), s.null.clear();
   for (std::size_t j = 0; j < signals.size(); ++j) {
     PlaneBox& region = (*regions)[j];
     if (std::isnan(region.x_lo)) continue;
@@ -230,94 +365,104 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
     const Interval sx(region.x_lo, region.x_hi), sy(region.y_lo, region.y_hi);
     Linearized t;
     t.signal = j;
-    t.receivers = signal.heard;
-    const std::size_t k = signal.heard.size();
+    t.first = s.receiver.size();
+    t.count = signal.heard.size();
+    const std::size_t k = t.count;
     // The emissions that fit every receiver for some source in the region.
     Interval w(-kernel::kInfinity, kernel::kInfinity);
-    std::vector<Interval> range(k);
     bool usable = true;
-    t.ux.resize(k), t.uy.resize(k);
     for (std::size_t q = 0; q < k; ++q) {
       const auto i = static_cast<std::size_t>(signal.heard[q]);
-      range[q] = c * Interval(signal.time[q]);
-      const Interval dx = mx[i] - sx, dy = my[i] - sy;
+      const Interval range = c * Interval(signal.time[q]);
+      const Interval dx = s.mx[i] - sx, dy = s.my[i] - sy;
       const Interval distance = upward_sqrt(CGAL::square(dx) + CGAL::square(dy));
-      if (!intersect(&w, range[q] + allowed - distance)) return Narrowing::kEmpty;
-      if (distance.inf() <= 0) {
-        usable = false;
-        continue;
-      }
-      t.ux[q] = dx / distance, t.uy[q] = dy / distance;
-      intersect(&t.ux[q], Interval(-1, 1)), intersect(&t.uy[q], Interval(-1, 1));
+      if (!intersect(&w, range + allowed - distance)) return Narrowing::kEmpty;
+      if (distance.inf() <= 0) usable = false;
+      if (!usable) continue;
+      Interval ux = dx / distance, uy = dy / distance;
+      intersect(&ux, Interval(-1, 1)), intersect(&uy, Interval(-1, 1));
+      s.receiver.push_back(signal.heard[q]), s.ux.push_back(ux), s.uy.push_back(uy);
     }
     if (!usable) {
       region.x_lo = std::nan("");  // a receiver box may touch the source: let the cones retry later
+      s.receiver.resize(t.first), s.ux.resize(t.first), s.uy.resize(t.first);
       continue;
     }
     t.sx0 = middle(sx), t.sy0 = middle(sy), t.w0 = middle(w);
     t.dsx = sx - t.sx0, t.dsy = sy - t.sy0, t.dw = w - t.w0;
-    t.e0.resize(k);
-    t.centre.resize(static_cast<Eigen::Index>(k), 3);
+    const std::size_t jc_first = s.jc.size();
     for (std::size_t q = 0; q < k; ++q) {
       const auto i = static_cast<std::size_t>(signal.heard[q]);
-      t.e0[q] = upward_sqrt(CGAL::square(Interval(m0x[i]) - t.sx0) + CGAL::square(Interval(m0y[i]) - t.sy0)) + t.w0 -
-                range[q];
-      t.centre.row(static_cast<Eigen::Index>(q)) << -middle(t.ux[q]), -middle(t.uy[q]), 1;
+      s.e0.push_back(upward_sqrt(CGAL::square(Interval(s.m0x[i]) - t.sx0) + CGAL::square(Interval(s.m0y[i]) - t.sy0)) +
+                     t.w0 - c * Interval(signal.time[q]));
+      s.jc.insert(s.jc.end(), {-middle(s.ux[t.first + q]), -middle(s.uy[t.first + q]), 1.0});
     }
-    terms.push_back(std::move(t));
+    // Its pseudo-inverse (the sources' preconditioner) and left null vectors (the receiver rows).
+    s.pinv.resize(s.pinv.size() + 3 * k);
+    s.normal.resize(9);
+    t.inverted = pseudo_inverse(s.jc.data() + jc_first, k, 3, s.pinv.data() + s.pinv.size() - 3 * k, s.normal.data());
+    if (k > 3) {
+      s.work.assign(s.jc.begin() + static_cast<std::ptrdiff_t>(jc_first), s.jc.end());
+      s.work.resize(3 * k + 3 * k);
+      s.null.resize(s.null.size() + (k - 3) * k);
+      left_null_vectors(s.work.data(), k, s.null.data() + s.null.size() - (k - 3) * k, s.work.data() + 3 * k);
+    }
+    s.terms.push_back(t);
   }
-  if (terms.empty()) return Narrowing::kSame;
+  if (s.terms.empty()) return Narrowing::kSame;
 
   // The receivers: one condition per left null vector of each signal's source Jacobian.
-  std::vector<Interval> a, b;  // K x d (row-major) and K
-  for (const Linearized& t : terms) {
-    const auto k = static_cast<Eigen::Index>(t.receivers.size());
+  s.a.clear(), s.b.clear();  // K x d (row-major) and K
+  std::size_t null_at = 0;
+  for (const Linearized& t : s.terms) {
+    const std::size_t k = t.count;
     if (k <= 3) continue;
-    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(t.centre);
-    const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(k, k);
-    for (Eigen::Index v = 3; v < k; ++v) {
-      std::vector<Interval> row(d, Interval(0));
+    for (std::size_t v = 0; v + 3 < k; ++v, null_at += k) {
+      const double* q = s.null.data() + null_at;
+      s.row.assign(d, Interval(0));
       Interval rhs(0), source_x(0), source_y(0), emission(0);
-      for (Eigen::Index r = 0; r < k; ++r) {
-        const double weight = q(r, v);
-        const auto ur = static_cast<std::size_t>(r);
-        const int i = t.receivers[ur];
-        if (gauge_x_index(i) >= 0) row[static_cast<std::size_t>(gauge_x_index(i))] += weight * t.ux[ur];
-        if (gauge_y_index(i) >= 0) row[static_cast<std::size_t>(gauge_y_index(i))] += weight * t.uy[ur];
-        rhs += weight * (allowed - t.e0[ur]);
-        source_x -= weight * t.ux[ur];
-        source_y -= weight * t.uy[ur];
+      for (std::size_t r = 0; r < k; ++r) {
+        const double weight = q[r];
+        const std::size_t e = t.first + r;
+        const int i = s.receiver[e];
+        if (gauge_x_index(i) >= 0) s.row[static_cast<std::size_t>(gauge_x_index(i))] += weight * s.ux[e];
+        if (gauge_y_index(i) >= 0) s.row[static_cast<std::size_t>(gauge_y_index(i))] += weight * s.uy[e];
+        rhs += weight * (allowed - s.e0[e]);
+        source_x -= weight * s.ux[e];
+        source_y -= weight * s.uy[e];
         emission += Interval(weight);
       }
       rhs -= source_x * t.dsx + source_y * t.dsy + emission * t.dw;
-      a.insert(a.end(), row.begin(), row.end());
-      b.push_back(rhs);
+      s.a.insert(s.a.end(), s.row.begin(), s.row.end());
+      s.b.push_back(rhs);
     }
   }
-  std::vector<Interval> dm(d);
-  for (std::size_t k = 0; k < d; ++k) dm[k] = Interval((*lo)[k], (*hi)[k]) - centre[k];
-  if (b.size() >= d) {
+  s.dm.resize(d);
+  for (std::size_t k = 0; k < d; ++k) s.dm[k] = Interval((*lo)[k], (*hi)[k]) - s.centre[k];
+  const std::size_t rows = s.b.size();
+  if (rows >= d) {
     // Weighted least squares: rows with wide right-hand sides (poorly localized sources) count
     // less in the preconditioner, so that the sharp ones set the narrowing.
-    Eigen::MatrixXd weighted = middles(a, b.size(), d);
-    for (std::size_t r = 0; r < b.size(); ++r) {
-      const double spread = std::max(b[r].sup() - b[r].inf(), 1e-300);
-      weighted.row(static_cast<Eigen::Index>(r)) /= spread;
+    s.weighted.resize(rows * d);
+    for (std::size_t r = 0; r < rows; ++r) {
+      const double spread = std::max(s.b[r].sup() - s.b[r].inf(), 1e-300);
+      for (std::size_t k = 0; k < d; ++k) s.weighted[r * d + k] = middle(s.a[r * d + k]) / spread;
     }
-    Eigen::MatrixXd p = weighted.completeOrthogonalDecomposition().pseudoInverse();
-    for (std::size_t r = 0; r < b.size(); ++r) {
-      p.col(static_cast<Eigen::Index>(r)) /= std::max(b[r].sup() - b[r].inf(), 1e-300);
-    }
-    if (p.allFinite()) {
-      std::vector<Interval> g, beta;
-      precondition(p, a, b, d, &g, &beta);
-      if (!gauss_seidel(g, beta, &dm)) return Narrowing::kEmpty;
+    s.p.resize(d * rows);
+    s.normal.resize(d * d);
+    if (pseudo_inverse(s.weighted.data(), rows, d, s.p.data(), s.normal.data())) {
+      for (std::size_t r = 0; r < rows; ++r) {
+        const double spread = std::max(s.b[r].sup() - s.b[r].inf(), 1e-300);
+        for (std::size_t l = 0; l < d; ++l) s.p[l * rows + r] /= spread;
+      }
+      precondition(s.p.data(), s.a, s.b, d, &s.g, &s.beta);
+      if (!gauss_seidel(s.g, s.beta, &s.dm)) return Narrowing::kEmpty;
     }
   }
-  if (rows_are_empty(a, b, dm)) return Narrowing::kEmpty;
+  if (rows_are_empty(s.a, s.b, s.dm, s)) return Narrowing::kEmpty;
   Narrowing outcome = Narrowing::kSame;
   for (std::size_t k = 0; k < d; ++k) {
-    const Interval now = dm[k] + centre[k];
+    const Interval now = s.dm[k] + s.centre[k];
     const double new_lo = std::max((*lo)[k], now.inf()), new_hi = std::min((*hi)[k], now.sup());
     if (!(new_lo <= new_hi)) return Narrowing::kEmpty;
     if (new_lo > (*lo)[k] || new_hi < (*hi)[k]) outcome = Narrowing::kNarrowed;
@@ -325,25 +470,31 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
   }
 
   // Each source and emission, with the receivers narrowed.
-  for (Linearized& t : terms) {
-    const std::size_t k = t.receivers.size();
-    const Eigen::MatrixXd p = t.centre.completeOrthogonalDecomposition().pseudoInverse();
-    if (!p.allFinite()) continue;
-    std::vector<Interval> jacobian(k * 3), rhs(k);
+  std::size_t pinv_at = 0;
+  null_at = 0;
+  for (const Linearized& t : s.terms) {
+    const std::size_t k = t.count;
+    const double* p = s.pinv.data() + pinv_at;
+    const double* v = k > 3 ? s.null.data() + null_at : nullptr;
+    pinv_at += 3 * k;
+    if (k > 3) null_at += (k - 3) * k;
+    if (!t.inverted) continue;
+    s.jacobian.resize(k * 3), s.rhs.resize(k);
     for (std::size_t q = 0; q < k; ++q) {
-      const int i = t.receivers[q];
-      jacobian[q * 3] = -t.ux[q], jacobian[q * 3 + 1] = -t.uy[q], jacobian[q * 3 + 2] = Interval(1);
+      const std::size_t e = t.first + q;
+      const int i = s.receiver[e];
+      s.jacobian[q * 3] = -s.ux[e], s.jacobian[q * 3 + 1] = -s.uy[e], s.jacobian[q * 3 + 2] = Interval(1);
       Interval moved(0);
-      if (gauge_x_index(i) >= 0) moved += t.ux[q] * dm[static_cast<std::size_t>(gauge_x_index(i))];
-      if (gauge_y_index(i) >= 0) moved += t.uy[q] * dm[static_cast<std::size_t>(gauge_y_index(i))];
-      rhs[q] = allowed - t.e0[q] - moved;
+      if (gauge_x_index(i) >= 0) moved += s.ux[e] * s.dm[static_cast<std::size_t>(gauge_x_index(i))];
+      if (gauge_y_index(i) >= 0) moved += s.uy[e] * s.dm[static_cast<std::size_t>(gauge_y_index(i))];
+      s.rhs[q] = allowed - s.e0[e] - moved;
     }
-    std::vector<Interval> g, beta, offsets{t.dsx, t.dsy, t.dw};
-    precondition(p, jacobian, rhs, 3, &g, &beta);
-    if (!gauss_seidel(g, beta, &offsets)) return Narrowing::kEmpty;
-    if (!dual_rows(p, t.centre, jacobian, rhs, &offsets)) return Narrowing::kEmpty;
+    s.offsets.assign({t.dsx, t.dsy, t.dw});
+    precondition(p, s.jacobian, s.rhs, 3, &s.g, &s.beta);
+    if (!gauss_seidel(s.g, s.beta, &s.offsets)) return Narrowing::kEmpty;
+    if (k == 4 && !dual_rows(p, v, s.jacobian, s.rhs, &s.offsets)) return Narrowing::kEmpty;
     PlaneBox& region = (*regions)[t.signal];
-    const Interval sx = offsets[0] + t.sx0, sy = offsets[1] + t.sy0;
+    const Interval sx = s.offsets[0] + t.sx0, sy = s.offsets[1] + t.sy0;
     const PlaneBox narrowed{std::max(region.x_lo, sx.inf()), std::min(region.x_hi, sx.sup()),
                             std::max(region.y_lo, sy.inf()), std::min(region.y_hi, sy.sup())};
     if (!(narrowed.x_lo <= narrowed.x_hi && narrowed.y_lo <= narrowed.y_hi)) return Narrowing::kEmpty;
