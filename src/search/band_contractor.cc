@@ -19,10 +19,15 @@ bool intersect(Interval* a, const Interval& b) {
   return true;
 }
 
-// Reweightings per consistency check of the receiver rows (rows_are_empty), and how often the
-// weights are tried as a certificate.
-constexpr int kLawsonRounds = 40;
+// Reweightings per consistency check of the receiver rows (rows_are_empty): how often the
+// weights are tried as a certificate, how many rounds it takes in any case, and after those it
+// goes on only while each check brings the two sides nearer to apart by this factor (their
+// separation's shortfall below 1 shrinks), up to a cap. Just below the best fit's eps the
+// separation creeps up to 1 over a hundred rounds or more; elsewhere it stalls well below.
 constexpr int kLawsonCheckEvery = 8;
+constexpr int kLawsonBaseRounds = 16;
+constexpr double kLawsonProgress = 0.8;
+constexpr int kLawsonMaxRounds = 400;
 
 double middle(const Interval& a) { return std::clamp(0.5 * a.inf() + 0.5 * a.sup(), a.inf(), a.sup()); }
 
@@ -196,7 +201,8 @@ void precondition(const double* p, const std::vector<Interval>& a, const std::ve
 // for the Chebyshev problem of the rows' midpoints, each scaled by its half-width, with the box's
 // half-widths as rows too: the weights tend to that problem's dual multipliers, and y_r is the
 // weight times the residual's sign over the half-width. It gives up as soon as an iterate fits
-// every midpoint row and the box (no y exists for the midpoints then).
+// every midpoint row and the box (no y exists for the midpoints then), and once the checks stop
+// approaching a separation (kLawsonProgress).
 bool rows_are_empty(const std::vector<Interval>& a, const std::vector<Interval>& b, const std::vector<Interval>& dm,
                     Scratch& s) {
   const std::size_t rows = b.size(), d = dm.size();
@@ -222,7 +228,9 @@ bool rows_are_empty(const std::vector<Interval>& a, const std::vector<Interval>&
     if (!(box > 0)) return false;
     g[(rows + k) * d + k] = 1 / box;
   }
-  auto certified_empty = [&] {
+  // The check, and how close it came: the distance between the two sides' middles over the sum
+  // of their half-widths (above 1: they are apart).
+  auto certified_empty = [&](double* separation) {
     s.coefficient.assign(d, Interval(0));
     Interval rhs(0);
     for (std::size_t r = 0; r < rows; ++r) {
@@ -232,13 +240,16 @@ bool rows_are_empty(const std::vector<Interval>& a, const std::vector<Interval>&
     }
     Interval lhs(0);
     for (std::size_t k = 0; k < d; ++k) lhs += s.coefficient[k] * dm[k];
+    const double widths = 0.5 * (lhs.sup() - lhs.inf() + rhs.sup() - rhs.inf());
+    *separation = widths > 0 ? std::abs(middle(lhs) - middle(rhs)) / widths : 0;
     return lhs.sup() < rhs.inf() || rhs.sup() < lhs.inf();
   };
   s.weight.assign(total, 1.0 / static_cast<double>(total));
   s.residual.resize(total);
   s.x.resize(d);
   s.normal.resize(d * d);
-  for (int round = 1; round <= kLawsonRounds; ++round) {
+  double last_separation = 0;
+  for (int round = 1; round <= kLawsonMaxRounds; ++round) {
     // The weighted normal equations (g^T W g) x = g^T W target.
     std::fill(s.normal.begin(), s.normal.end(), 0.0);
     std::fill(s.x.begin(), s.x.end(), 0.0);
@@ -269,7 +280,12 @@ bool rows_are_empty(const std::vector<Interval>& a, const std::vector<Interval>&
     }
     if (!(sum > 0)) return false;
     for (double& w : s.weight) w /= sum;
-    if (round % kLawsonCheckEvery == 0 && certified_empty()) return true;
+    if (round % kLawsonCheckEvery == 0) {
+      double separation;
+      if (certified_empty(&separation)) return true;
+      if (round >= kLawsonBaseRounds && !(1 - separation < kLawsonProgress * (1 - last_separation))) return false;
+      last_separation = separation;
+    }
   }
   return false;
 }
