@@ -1281,6 +1281,31 @@ TEST(BestFit, PersistentNarrowingProvesJustBelowTheOptimum) {
   EXPECT_EQ(backing_off.status, SearchStatus::kIncomplete) << backing_off.brief_report();
 }
 
+// The joint check of the narrowing iterates while its weights approach a separation: just below
+// the optimum the separation creeps up to 1 over a hundred rounds or more. On the m = 20 instance
+// of seed 20006 the probe at 0.998 of eps_hi is proven in about 9,400 nodes; with the joint
+// check stopped at 40 rounds, as before, it took 191,000.
+TEST(BestFit, JointCheckIteratesWhileItApproachesASeparation) {
+  const Simulation s = jittered_unit_disc(20, 20006);
+  // eps_hi as fit_eps finds it: the representative of a search at the simulated noise's eps,
+  // refined for its largest residual (from the truth that refinement ends at another, higher,
+  // local optimum).
+  SearchOptions search;
+  search.width = 1e-3;
+  search.threads = 1;
+  const SearchResult found = search_receivers(s.instance, search);
+  ASSERT_EQ(found.clusters.size(), 1u) << found.brief_report();
+  Configuration best = found.clusters[0].representative.configuration;
+  const double eps_hi = refine_max_residual(s.instance, &best).final_max;
+  ASSERT_TRUE(verify_configuration(s.instance, best, eps_hi * (1 + 1e-9)).pass);
+  search.eps = 0.998 * eps_hi;
+  search.width = 0.25 * (eps_hi - *search.eps);
+  search.max_nodes = 40000;
+  search.narrow_persistently = true;
+  const SearchResult result = search_receivers(s.instance, search);
+  EXPECT_EQ(result.status, SearchStatus::kInfeasible) << result.brief_report();
+}
+
 // fit_eps's probes narrow persistently: with each search held to 40,000 nodes they bracket the
 // m = 8 instance above to a relative gap of 0.005 (the probe at 0.99 of eps_hi alone takes
 // about 185,000 nodes when narrowing backs off).
