@@ -581,8 +581,9 @@ Simulation jittered_unit_disc(int signals, std::uint64_t seed) {
   return simulate(options);
 }
 
-NarrowingCase narrowing_case(std::uint64_t seed, double noise) {
+NarrowingCase narrowing_case(std::uint64_t seed, double noise, int receivers = 4) {
   SimulationOptions options;
+  options.receivers = receivers;
   options.signals = 20;
   options.seed = seed;
   options.uniform_noise = noise;
@@ -603,7 +604,8 @@ NarrowingCase narrowing_case(std::uint64_t seed, double noise) {
 search::Narrowing narrow(const NarrowingCase& c, std::vector<double>* lo, std::vector<double>* hi) {
   BandTester tester(c.problem);
   std::vector<search::PlaneBox> regions(c.signals.size());
-  const std::vector<ReceiverBox> boxes = cell_boxes(*lo, *hi, 4);
+  const int n = static_cast<int>(lo->size() + 3) / 2;
+  const std::vector<ReceiverBox> boxes = cell_boxes(*lo, *hi, n);
   for (std::size_t j = 0; j < c.signals.size(); ++j) {
     const search::RegionVerdict verdict = tester.source_region(c.signals[j], boxes, &regions[j]);
     if (verdict == search::RegionVerdict::kEmpty) return search::Narrowing::kEmpty;
@@ -611,7 +613,7 @@ search::Narrowing narrow(const NarrowingCase& c, std::vector<double>* lo, std::v
   }
   search::Narrowing outcome = search::Narrowing::kSame;
   for (int round = 0; round < 8; ++round) {
-    const search::Narrowing step = search::narrow_cell(c.problem, c.signals, 4, lo, hi, &regions);
+    const search::Narrowing step = search::narrow_cell(c.problem, c.signals, n, lo, hi, &regions);
     if (step == search::Narrowing::kEmpty) return step;
     if (step == search::Narrowing::kSame) break;
     outcome = step;
@@ -662,6 +664,39 @@ TEST(Narrowing, KeepsTheTruthAndShrinksCellsAroundIt) {
   }
   lo[2] += 3e-4, hi[2] += 3e-4;
   EXPECT_EQ(narrow(c, &lo, &hi), search::Narrowing::kEmpty);
+}
+
+// The same with 6 and 10 receivers: every signal then gives 3 and 7 conditions on the receivers
+// (left null vectors of a 6 x 3 and 10 x 3 matrix), and the 17 coordinates of n = 10 take the
+// preconditioner's path for more than 16 unknowns.
+TEST(Narrowing, KeepsTheTruthWithManyReceivers) {
+  std::mt19937_64 random(29);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  for (const int n : {6, 10}) {
+    const std::size_t d = static_cast<std::size_t>(2 * n - 3);
+    for (const double noise : {0.0, 5e-4}) {
+      const NarrowingCase c = narrowing_case(20001, noise, n);
+      for (const double radius : {1e-2, 1e-3, 1e-4}) {
+        for (int trial = 0; trial < 3; ++trial) {
+          std::vector<double> lo(d), hi(d);
+          for (std::size_t k = 0; k < d; ++k) {
+            const double centre = c.truth(static_cast<Eigen::Index>(k)) + 0.9 * radius * unit(random);
+            lo[k] = centre - radius, hi[k] = centre + radius;
+          }
+          ASSERT_NE(narrow(c, &lo, &hi), search::Narrowing::kEmpty) << "n " << n << " radius " << radius;
+          double widest = 0;
+          for (std::size_t k = 0; k < d; ++k) {
+            EXPECT_LE(lo[k], c.truth(static_cast<Eigen::Index>(k))) << "n " << n << " radius " << radius;
+            EXPECT_GE(hi[k], c.truth(static_cast<Eigen::Index>(k))) << "n " << n << " radius " << radius;
+            widest = std::max(widest, hi[k] - lo[k]);
+          }
+          if (noise == 0 && radius <= 1e-4) {
+            EXPECT_LT(widest, 1e-6) << "n " << n;
+          }
+        }
+      }
+    }
+  }
 }
 
 // At the best fit's own eps (a local L-infinity optimum of jittered data, where six signals are
