@@ -31,6 +31,13 @@ constexpr double kEnoughShrink = 0.75;    // another round only if the widths' s
 // A source region inherited from an ancestor at least this many times wider is enclosed afresh:
 // the Newton step's second-order terms grow with the regions, so stale wide ones stall it.
 constexpr double kRefreshRegions = 4;
+// A refresh that finds the sources too wide to enclose (more than 32 cones as fine as the receiver
+// boxes) is tried again only once the cell is this many times smaller still: the cones' scale
+// shrinks with the cell, so a poorly localized signal's sources stay too wide, while the Newton
+// steps go on narrowing its inherited region (on a probe 1 % below the best fit of an m = 20
+// instance, four signals were found too wide 44,000 times each; with this, the same nodes in
+// 1.1 to 1.25 times less time).
+constexpr double kTooWideBackOff = 4;
 constexpr double kBackOff = 16;           // after a round that gains nothing, wait until the radius is this much smaller
 constexpr std::size_t kRegionSlots = 5;   // x_lo, x_hi, y_lo, y_hi, radius of the cell enclosed at
 
@@ -209,7 +216,7 @@ bool BandCellTest::narrow(Cell& cell) {
       const RegionVerdict verdict =
           tester_.source_region(signals[j], boxes_, &fresh, std::isnan(region.x_lo) ? nullptr : &region);
       if (verdict == RegionVerdict::kEmpty) return false;
-      stored[4] = radius;
+      stored[4] = verdict == RegionVerdict::kTooWide ? radius / kTooWideBackOff : radius;
       if (verdict == RegionVerdict::kFound) {
         // Both enclose the sources: keep their intersection.
         if (std::isnan(region.x_lo)) region = fresh;
