@@ -466,11 +466,15 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
     }
     s.p.resize(d * rows);
     s.normal.resize(d * d);
-    if (pseudo_inverse(s.weighted.data(), rows, d, s.p.data(), s.normal.data())) {
-      for (std::size_t r = 0; r < rows; ++r) {
-        const double spread = std::max(s.b[r].sup() - s.b[r].inf(), 1e-300);
-        for (std::size_t l = 0; l < d; ++l) s.p[l * rows + r] /= spread;
+    bool finite = pseudo_inverse(s.weighted.data(), rows, d, s.p.data(), s.normal.data());
+    for (std::size_t r = 0; finite && r < rows; ++r) {
+      const double spread = std::max(s.b[r].sup() - s.b[r].inf(), 1e-300);
+      for (std::size_t l = 0; l < d; ++l) {
+        s.p[l * rows + r] /= spread;
+        finite = finite && std::isfinite(s.p[l * rows + r]);
       }
+    }
+    if (finite) {
       precondition(s.p.data(), s.a, s.b, d, &s.g, &s.beta);
       if (!gauss_seidel(s.g, s.beta, &s.dm)) return Narrowing::kEmpty;
     }
