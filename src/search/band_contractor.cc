@@ -155,7 +155,6 @@ struct Scratch {
   std::vector<int> receiver;
   std::vector<Interval> ux, uy, e0;
   std::vector<double> jc, pinv, null;
-  std::vector<std::size_t> jc_at, pinv_at, null_at;
   std::vector<double> work, normal;
   std::vector<Interval> a, b, dm, g, beta, jacobian, rhs, offsets, row, coefficient;
   std::vector<double> weighted, p;
