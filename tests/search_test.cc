@@ -1298,17 +1298,24 @@ TEST(BestFit, BracketsTheOptimumOfJitteredData) {
 // Just below the best fit, narrowing every small cell (as fit_eps's probes do) proves the data
 // unexplainable in a few thousand nodes; backing off where a round gains nothing (the default,
 // which saves time where solutions are) leaves the proof unfinished many times later.
+// A probe of fit_eps at `share` of eps_hi, held to 40,000 nodes: boxes a quarter of its
+// distance to eps_hi, one thread, narrowing persistently.
+SearchOptions probe_below(double eps_hi, double share) {
+  SearchOptions search;
+  search.eps = share * eps_hi;
+  search.width = 0.25 * (eps_hi - *search.eps);
+  search.threads = 1;
+  search.max_nodes = 40000;
+  search.narrow_persistently = true;
+  return search;
+}
+
 TEST(BestFit, PersistentNarrowingProvesJustBelowTheOptimum) {
   const Simulation s = jittered_unit_disc(8, 8001);
   Configuration best = s.truth;
   const double eps_hi = refine_max_residual(s.instance, &best).final_max;
   ASSERT_TRUE(verify_configuration(s.instance, best, eps_hi * (1 + 1e-9)).pass);
-  SearchOptions search;
-  search.eps = 0.99 * eps_hi;
-  search.width = 0.25 * (eps_hi - *search.eps);
-  search.threads = 1;
-  search.max_nodes = 40000;
-  search.narrow_persistently = true;
+  SearchOptions search = probe_below(eps_hi, 0.99);
   const SearchResult persistent = search_receivers(s.instance, search);
   EXPECT_EQ(persistent.status, SearchStatus::kInfeasible) << persistent.brief_report();
   search.narrow_persistently = false;
@@ -1333,11 +1340,7 @@ TEST(BestFit, JointCheckIteratesWhileItApproachesASeparation) {
   Configuration best = found.clusters[0].representative.configuration;
   const double eps_hi = refine_max_residual(s.instance, &best).final_max;
   ASSERT_TRUE(verify_configuration(s.instance, best, eps_hi * (1 + 1e-9)).pass);
-  search.eps = 0.998 * eps_hi;
-  search.width = 0.25 * (eps_hi - *search.eps);
-  search.max_nodes = 40000;
-  search.narrow_persistently = true;
-  const SearchResult result = search_receivers(s.instance, search);
+  const SearchResult result = search_receivers(s.instance, probe_below(eps_hi, 0.998));
   EXPECT_EQ(result.status, SearchStatus::kInfeasible) << result.brief_report();
 }
 

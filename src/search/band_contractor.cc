@@ -149,10 +149,9 @@ struct Scratch {
   std::vector<Interval> mx, my;
   std::vector<double> m0x, m0y, centre;
   std::vector<Linearized> terms;
-  // Per entry of every term: receiver, (M_i - S) / |M_i - S| over the boxes (d e_i / d M_i), e_i
-  // at the centre; per term, 3 rows per entry of the centre's d e / d (Sx, Sy, w) (row-major,
+  // Per entry of every term (its signal's heard receivers in order): (M_i - S) / |M_i - S| over
+  // the boxes (d e_i / d M_i), e_i at the centre; per term, 3 rows per entry of the centre's d e / d (Sx, Sy, w) (row-major,
   // count x 3), its pseudo-inverse (3 x count) and left null vectors ((count - 3) x count).
-  std::vector<int> receiver;
   std::vector<Interval> ux, uy, e0;
   std::vector<double> jc, pinv, null;
   std::vector<double> work, normal;
@@ -371,7 +370,7 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
 
   // Linearize every signal that has a source region.
   s.terms.clear();
-  s.receiver.clear(), s.ux.clear(), s.uy.clear(), s.e0.clear();
+  s.ux.clear(), s.uy.clear(), s.e0.clear();
   s.jc.clear(), s.pinv.clear(), s.null.clear();
   for (std::size_t j = 0; j < signals.size(); ++j) {
     PlaneBox& region = (*regions)[j];
@@ -380,7 +379,7 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
     const Interval sx(region.x_lo, region.x_hi), sy(region.y_lo, region.y_hi);
     Linearized t;
     t.signal = j;
-    t.first = s.receiver.size();
+    t.first = s.ux.size();
     t.count = signal.heard.size();
     const std::size_t k = t.count;
     // The emissions that fit every receiver for some source in the region.
@@ -396,11 +395,11 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
       if (!usable) continue;
       Interval ux = dx / distance, uy = dy / distance;
       intersect(&ux, Interval(-1, 1)), intersect(&uy, Interval(-1, 1));
-      s.receiver.push_back(signal.heard[q]), s.ux.push_back(ux), s.uy.push_back(uy);
+      s.ux.push_back(ux), s.uy.push_back(uy);
     }
     if (!usable) {
       region.x_lo = std::nan("");  // a receiver box may touch the source: let the cones retry later
-      s.receiver.resize(t.first), s.ux.resize(t.first), s.uy.resize(t.first);
+      s.ux.resize(t.first), s.uy.resize(t.first);
       continue;
     }
     t.sx0 = middle(sx), t.sy0 = middle(sy), t.w0 = middle(w);
@@ -439,7 +438,7 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
       for (std::size_t r = 0; r < k; ++r) {
         const double weight = q[r];
         const std::size_t e = t.first + r;
-        const int i = s.receiver[e];
+        const int i = signals[t.signal].heard[r];
         if (gauge_x_index(i) >= 0) s.row[static_cast<std::size_t>(gauge_x_index(i))] += weight * s.ux[e];
         if (gauge_y_index(i) >= 0) s.row[static_cast<std::size_t>(gauge_y_index(i))] += weight * s.uy[e];
         rhs += weight * (allowed - s.e0[e]);
@@ -501,7 +500,7 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
     s.jacobian.resize(k * 3), s.rhs.resize(k);
     for (std::size_t q = 0; q < k; ++q) {
       const std::size_t e = t.first + q;
-      const int i = s.receiver[e];
+      const int i = signals[t.signal].heard[q];
       s.jacobian[q * 3] = -s.ux[e], s.jacobian[q * 3 + 1] = -s.uy[e], s.jacobian[q * 3 + 2] = Interval(1);
       Interval moved(0);
       if (gauge_x_index(i) >= 0) moved += s.ux[e] * s.dm[static_cast<std::size_t>(gauge_x_index(i))];

@@ -397,13 +397,10 @@ bool BandTester::cones_towards(const PlaneBox& within, double fx, double fy) {
   // beyond their rounding (a few units in the last place), so the cones cover every direction
   // and distance to the box; a cone never crosses a corner of the square (band_kernel.h).
   if (!(within.x_lo <= within.x_hi && within.y_lo <= within.y_hi)) return false;
-  const double gx = std::max({within.x_lo - fx, fx - within.x_hi, 0.0});
-  const double gy = std::max({within.y_lo - fy, fy - within.y_hi, 0.0});
-  const double near = std::sqrt(gx * gx + gy * gy);
+  double near, far;
+  box_reach(within.x_lo, within.x_hi, within.y_lo, within.y_hi, fx, fy, &near, &far);
   const double size = std::max(within.x_hi - within.x_lo, within.y_hi - within.y_lo);
   if (!(near > 1e-6 * size) || !std::isfinite(near + size)) return false;  // the focus is at or in the box
-  const double fx_far = std::max(within.x_hi - fx, fx - within.x_lo), fy_far = std::max(within.y_hi - fy, fy - within.y_lo);
-  const double far = std::sqrt(fx_far * fx_far + fy_far * fy_far);
   double t[4];
   const double xs[2] = {within.x_lo, within.x_hi}, ys[2] = {within.y_lo, within.y_hi};
   for (int k = 0; k < 4; ++k) t[k] = square_parameter(xs[k & 1] - fx, ys[k >> 1] - fy);
