@@ -355,6 +355,56 @@ TEST(BandTest, MendsAnInheritedSourceThatMissesNarrowly) {
   EXPECT_GT(mended, missed * 3 / 4) << mended << " of " << missed;
 }
 
+// The source a cell inherits is kept exactly where it still explains the signal in the child's
+// boxes (the exact condition, checked two receivers at a time), for 3 to 7 receivers (an odd
+// count leaves one to a scalar step) and with a reach; where it does not, the source the test
+// puts in its place explains the signal (mended, or found by the search of directions).
+TEST(BandTest, KeepsAnInheritedSourceExactlyWhereItExplainsTheSignal) {
+  std::mt19937 engine(11);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  for (const double reach : {search::kernel::kInfinity, 1.6}) {
+    BandProblem problem;
+    problem.eps = 1e-9;
+    problem.extent = 3;
+    problem.diameter = reach;
+    BandTester tester(problem);
+    int kept = 0, replaced = 0;
+    for (int trial = 0; trial < 1000; ++trial) {
+      const int receivers = 3 + trial % 5;
+      std::vector<ReceiverBox> boxes = {point_box(0, 0)};
+      for (int i = 1; i < receivers; ++i) boxes.push_back(point_box(unit(engine), unit(engine), 0.03 * std::abs(unit(engine))));
+      const double sx = unit(engine), sy = unit(engine);
+      std::vector<double> times;
+      for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy) + 0.01 * unit(engine));
+      const SignalData signal = signal_of(times);
+      const double angle = std::numbers::pi * unit(engine), offset = 0.05 * std::abs(unit(engine));
+      double point[2] = {sx + offset * std::cos(angle), sy + offset * std::sin(angle)};
+      const double start[2] = {point[0], point[1]};
+      // Leave out points within rounding of the condition's edge, where hypot and the test's roots may disagree.
+      const bool explains = explains_in_boxes(boxes, signal, problem.eps, point[0], point[1], reach);
+      bool near_edge = false;
+      for (const double nudge : {-1e-9, 1e-9}) {
+        near_edge |= explains_in_boxes(boxes, signal, problem.eps + nudge, point[0], point[1], reach) != explains;
+      }
+      if (near_edge) continue;
+      double witness = 0.5;
+      const Verdict verdict = tester.test(signal, boxes, &witness, point);
+      if (explains) {
+        ASSERT_EQ(verdict, Verdict::kFeasible) << "trial " << trial;
+        EXPECT_EQ(point[0], start[0]) << "trial " << trial;
+        EXPECT_EQ(point[1], start[1]) << "trial " << trial;
+        ++kept;
+      } else if (verdict == Verdict::kFeasible) {
+        EXPECT_TRUE(point[0] != start[0] || point[1] != start[1]) << "trial " << trial;
+        EXPECT_TRUE(explains_in_boxes(boxes, signal, problem.eps, point[0], point[1], reach)) << "trial " << trial;
+        ++replaced;
+      }
+    }
+    EXPECT_GT(kept, 60) << "reach " << reach;
+    EXPECT_GT(replaced, 200) << "reach " << reach;
+  }
+}
+
 // The centre source is the source that explains the signal exactly when the receivers sit at
 // their boxes' centres: whatever the emission time, which receiver is the focus, and how many
 // receivers (4 to 6) heard it; fewer than four do not fix it. And a test whose inherited source
