@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -100,8 +101,62 @@ struct Member {
 // distances between that box and each receiver's box bounded below and above, the latest
 // earliest emission max_i (d_i - tau - far_i) exceeds the earliest latest one min_i (d_i + tau -
 // near_i). With a reach, the distances lie in [near_i, min(far_i, reach)], which must not be empty.
+#if defined(__SSE2__)
+// spread_is_empty in double precision, two receivers per packed instruction and no exit before
+// the end: the same doubles, so the same verdicts (the latest lower end only grows and the
+// earliest upper end only shrinks, so comparing them once at the end decides as comparing them
+// after every receiver does).
+inline bool spread_is_empty_packed(const Member<double>* members, int count, double x_lo, double x_hi, double y_lo,
+                                   double y_hi) {
+  if (!(x_lo <= x_hi && y_lo <= y_hi)) return false;  // NaN: undecided, as the loop below
+  const __m128d zero = _mm_setzero_pd(), box_x_lo = _mm_set1_pd(x_lo), box_x_hi = _mm_set1_pd(x_hi);
+  const __m128d box_y_lo = _mm_set1_pd(y_lo), box_y_hi = _mm_set1_pd(y_hi);
+  __m128d late = _mm_set1_pd(-kInfinity), early = _mm_set1_pd(kInfinity), beyond = _mm_set1_pd(-kInfinity);
+  int i = 0;
+  for (; i + 1 < count; i += 2) {
+    const Member<double>& a = members[i];
+    const Member<double>& b = members[i + 1];
+    const __m128d ax = _mm_loadu_pd(&a.x_lo), ay = _mm_loadu_pd(&a.y_lo), bx = _mm_loadu_pd(&b.x_lo), by = _mm_loadu_pd(&b.y_lo);
+    const __m128d m_x_lo = _mm_unpacklo_pd(ax, bx), m_x_hi = _mm_unpackhi_pd(ax, bx);
+    const __m128d m_y_lo = _mm_unpacklo_pd(ay, by), m_y_hi = _mm_unpackhi_pd(ay, by);
+    const __m128d gx = _mm_max_pd(_mm_max_pd(_mm_sub_pd(box_x_lo, m_x_hi), _mm_sub_pd(m_x_lo, box_x_hi)), zero);
+    const __m128d gy = _mm_max_pd(_mm_max_pd(_mm_sub_pd(box_y_lo, m_y_hi), _mm_sub_pd(m_y_lo, box_y_hi)), zero);
+    const __m128d fx = _mm_max_pd(_mm_sub_pd(m_x_hi, box_x_lo), _mm_sub_pd(box_x_hi, m_x_lo));
+    const __m128d fy = _mm_max_pd(_mm_sub_pd(m_y_hi, box_y_lo), _mm_sub_pd(box_y_hi, m_y_lo));
+    const __m128d nearest = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(gx, gx), _mm_mul_pd(gy, gy)));
+    const __m128d reach = _mm_set_pd(b.reach, a.reach);
+    const __m128d farthest = _mm_min_pd(_mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(fx, fx), _mm_mul_pd(fy, fy))), reach);
+    const __m128d d = _mm_set_pd(b.d, a.d), tau = _mm_set_pd(b.tau, a.tau);
+    beyond = _mm_max_pd(beyond, _mm_sub_pd(nearest, reach));
+    late = _mm_max_pd(late, _mm_sub_pd(_mm_sub_pd(d, tau), farthest));
+    early = _mm_min_pd(early, _mm_sub_pd(_mm_add_pd(d, tau), nearest));
+  }
+  double latest = std::max(_mm_cvtsd_f64(late), _mm_cvtsd_f64(_mm_unpackhi_pd(late, late)));
+  double earliest = std::min(_mm_cvtsd_f64(early), _mm_cvtsd_f64(_mm_unpackhi_pd(early, early)));
+  double farthest_out = std::max(_mm_cvtsd_f64(beyond), _mm_cvtsd_f64(_mm_unpackhi_pd(beyond, beyond)));
+  for (; i < count; ++i) {
+    const Member<double>& m = members[i];
+    const double gx = std::max(std::max(x_lo - m.x_hi, m.x_lo - x_hi), 0.0);
+    const double gy = std::max(std::max(y_lo - m.y_hi, m.y_lo - y_hi), 0.0);
+    const double fx = std::max(m.x_hi - x_lo, x_hi - m.x_lo), fy = std::max(m.y_hi - y_lo, y_hi - m.y_lo);
+    double nearest, farthest;
+    two_roots(gx * gx + gy * gy, fx * fx + fy * fy, &nearest, &farthest);
+    farthest = std::min(farthest, m.reach);
+    farthest_out = std::max(farthest_out, nearest - m.reach);
+    latest = std::max(latest, m.d - m.tau - farthest);
+    earliest = std::min(earliest, m.d + m.tau - nearest);
+  }
+  return farthest_out > 0 || earliest < latest;
+}
+#endif
+
 template <class Ops, class NT, class Members>
 bool spread_is_empty(const Members& members, int count, double x_lo, double x_hi, double y_lo, double y_hi) {
+#if defined(__SSE2__)
+  if constexpr (std::is_same_v<NT, double> && std::is_same_v<Members, const Member<double>*>) {
+    return spread_is_empty_packed(members, count, x_lo, x_hi, y_lo, y_hi);
+  }
+#endif
   // Compared in NT, so that exact arithmetic decides what rounding to doubles would not.
   NT latest_lower, earliest_upper;
   for (int i = 0; i < count; ++i) {
