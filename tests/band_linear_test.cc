@@ -221,5 +221,35 @@ TEST(UpwardSqrt, EnclosesTheExactRootOfEveryEnd) {  // and upward_sqrt2, two at 
   EXPECT_EQ(upward_sqrt(Interval(-1.0, 4.0)).inf(), 0.0);
 }
 
+// The spread test of a box of sources in double precision takes two receivers at a time from a
+// pointer to members (band_kernel.h); from any other container it goes receiver by receiver and
+// stops at the first that decides. Both must agree everywhere, for odd and even counts, with and
+// without a reach (the packed one is what the search uses, the other what it certifies with).
+TEST(SpreadTest, PackedAndReceiverByReceiverAgree) {
+  std::mt19937 engine(3);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  int empty = 0, kept = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int k = 2 + trial % 5;
+    const double sx = unit(engine), sy = unit(engine);
+    std::vector<Member<double>> members;
+    for (int i = 0; i < k; ++i) {
+      const double cx = unit(engine), cy = unit(engine), half = 0.05 * std::abs(unit(engine));
+      const double range = std::hypot(cx - sx, cy - sy) + 0.1 * unit(engine);
+      members.push_back(member(cx, cy, half, range, 1e-3));
+      if (trial % 3 == 0) members.back().reach = 1.2;
+    }
+    const double half = 0.2 * std::abs(unit(engine));
+    const double x_lo = sx - half, x_hi = sx + half, y_lo = sy - 0.5 * half, y_hi = sy + half;
+    const Member<double>* pointer = members.data();
+    const bool packed = kernel::spread_is_empty<DoubleOps, double>(pointer, k, x_lo, x_hi, y_lo, y_hi);
+    const bool one_by_one = kernel::spread_is_empty<DoubleOps, double>(members, k, x_lo, x_hi, y_lo, y_hi);
+    ASSERT_EQ(packed, one_by_one) << "trial " << trial;
+    (packed ? empty : kept) += 1;
+  }
+  EXPECT_GT(empty, 500);
+  EXPECT_GT(kept, 500);
+}
+
 }  // namespace
 }  // namespace tdoa::search
