@@ -367,7 +367,6 @@ TEST(SenderSearch, BothSidesAgreeOnToa) {
   int k = 0;
   for (int n : {4, 5}) {
     for (int m : {5, 6, 7, 8}) {
-      if ((n == 5 && m > 6) || (n == 4 && m == 8)) continue;  // the sender side's 11..13 dimensions: slow
       const Simulation s = unit_disc(n, m, 700 + static_cast<std::uint64_t>(k++), true);
       SearchOptions options;
       options.eps = 1e-9;
