@@ -102,6 +102,30 @@ struct Member {
 // earliest emission max_i (d_i - tau - far_i) exceeds the earliest latest one min_i (d_i + tau -
 // near_i). With a reach, the distances lie in [near_i, min(far_i, reach)], which must not be empty.
 #if defined(__SSE2__)
+// Two receivers' boxes side by side, one in each lane: a and b point to a box's x_lo, which
+// x_hi, y_lo and y_hi follow.
+struct BoxLanes {
+  __m128d x_lo, x_hi, y_lo, y_hi;
+};
+inline BoxLanes box_lanes(const double* a, const double* b) {
+  const __m128d ax = _mm_loadu_pd(a), ay = _mm_loadu_pd(a + 2), bx = _mm_loadu_pd(b), by = _mm_loadu_pd(b + 2);
+  return {_mm_unpacklo_pd(ax, bx), _mm_unpackhi_pd(ax, bx), _mm_unpacklo_pd(ay, by), _mm_unpackhi_pd(ay, by)};
+}
+// The least and greatest distances between the box [x_lo, x_hi] x [y_lo, y_hi] (a point where
+// lo = hi, the same doubles as box_reach then) and each lane's box.
+inline void box_distances(const BoxLanes& m, __m128d x_lo, __m128d x_hi, __m128d y_lo, __m128d y_hi, __m128d* near,
+                          __m128d* far) {
+  const __m128d zero = _mm_setzero_pd();
+  const __m128d gx = _mm_max_pd(_mm_max_pd(_mm_sub_pd(x_lo, m.x_hi), _mm_sub_pd(m.x_lo, x_hi)), zero);
+  const __m128d gy = _mm_max_pd(_mm_max_pd(_mm_sub_pd(y_lo, m.y_hi), _mm_sub_pd(m.y_lo, y_hi)), zero);
+  const __m128d fx = _mm_max_pd(_mm_sub_pd(m.x_hi, x_lo), _mm_sub_pd(x_hi, m.x_lo));
+  const __m128d fy = _mm_max_pd(_mm_sub_pd(m.y_hi, y_lo), _mm_sub_pd(y_hi, m.y_lo));
+  *near = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(gx, gx), _mm_mul_pd(gy, gy)));
+  *far = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(fx, fx), _mm_mul_pd(fy, fy)));
+}
+#endif
+
+#if defined(__SSE2__)
 // spread_is_empty in double precision, two receivers per packed instruction and no exit before
 // the end: the same doubles, so the same verdicts (the latest lower end only grows and the
 // earliest upper end only shrinks, so comparing them once at the end decides as comparing them
@@ -109,23 +133,17 @@ struct Member {
 inline bool spread_is_empty_packed(const Member<double>* members, int count, double x_lo, double x_hi, double y_lo,
                                    double y_hi) {
   if (!(x_lo <= x_hi && y_lo <= y_hi)) return false;  // NaN: undecided, as the loop below
-  const __m128d zero = _mm_setzero_pd(), box_x_lo = _mm_set1_pd(x_lo), box_x_hi = _mm_set1_pd(x_hi);
+  const __m128d box_x_lo = _mm_set1_pd(x_lo), box_x_hi = _mm_set1_pd(x_hi);
   const __m128d box_y_lo = _mm_set1_pd(y_lo), box_y_hi = _mm_set1_pd(y_hi);
   __m128d late = _mm_set1_pd(-kInfinity), early = _mm_set1_pd(kInfinity), beyond = _mm_set1_pd(-kInfinity);
   int i = 0;
   for (; i + 1 < count; i += 2) {
     const Member<double>& a = members[i];
     const Member<double>& b = members[i + 1];
-    const __m128d ax = _mm_loadu_pd(&a.x_lo), ay = _mm_loadu_pd(&a.y_lo), bx = _mm_loadu_pd(&b.x_lo), by = _mm_loadu_pd(&b.y_lo);
-    const __m128d m_x_lo = _mm_unpacklo_pd(ax, bx), m_x_hi = _mm_unpackhi_pd(ax, bx);
-    const __m128d m_y_lo = _mm_unpacklo_pd(ay, by), m_y_hi = _mm_unpackhi_pd(ay, by);
-    const __m128d gx = _mm_max_pd(_mm_max_pd(_mm_sub_pd(box_x_lo, m_x_hi), _mm_sub_pd(m_x_lo, box_x_hi)), zero);
-    const __m128d gy = _mm_max_pd(_mm_max_pd(_mm_sub_pd(box_y_lo, m_y_hi), _mm_sub_pd(m_y_lo, box_y_hi)), zero);
-    const __m128d fx = _mm_max_pd(_mm_sub_pd(m_x_hi, box_x_lo), _mm_sub_pd(box_x_hi, m_x_lo));
-    const __m128d fy = _mm_max_pd(_mm_sub_pd(m_y_hi, box_y_lo), _mm_sub_pd(box_y_hi, m_y_lo));
-    const __m128d nearest = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(gx, gx), _mm_mul_pd(gy, gy)));
+    __m128d nearest, farthest;
+    box_distances(box_lanes(&a.x_lo, &b.x_lo), box_x_lo, box_x_hi, box_y_lo, box_y_hi, &nearest, &farthest);
     const __m128d reach = _mm_set_pd(b.reach, a.reach);
-    const __m128d farthest = _mm_min_pd(_mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(fx, fx), _mm_mul_pd(fy, fy))), reach);
+    farthest = _mm_min_pd(farthest, reach);
     const __m128d d = _mm_set_pd(b.d, a.d), tau = _mm_set_pd(b.tau, a.tau);
     beyond = _mm_max_pd(beyond, _mm_sub_pd(nearest, reach));
     late = _mm_max_pd(late, _mm_sub_pd(_mm_sub_pd(d, tau), farthest));

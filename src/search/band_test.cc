@@ -94,18 +94,9 @@ bool emission_fits(std::size_t count, const BoxOf& box, const RangeOf& range, do
     const __m128d tolerance = _mm_set1_pd(tau);
     __m128d late = _mm_set1_pd(-kernel::kInfinity), early = _mm_set1_pd(kernel::kInfinity), near_most = zero;
     for (; k + 1 < count; k += 2) {
-      const double* a = box(k);
-      const double* b = box(k + 1);
-      const __m128d ax = _mm_loadu_pd(a), ay = _mm_loadu_pd(a + 2), bx = _mm_loadu_pd(b), by = _mm_loadu_pd(b + 2);
-      const __m128d x_lo = _mm_unpacklo_pd(ax, bx), x_hi = _mm_unpackhi_pd(ax, bx);
-      const __m128d y_lo = _mm_unpacklo_pd(ay, by), y_hi = _mm_unpackhi_pd(ay, by);
-      // As box_reach: the gaps to the nearest points, the offsets to the farthest corners.
-      const __m128d gx = _mm_max_pd(_mm_max_pd(_mm_sub_pd(x_lo, px), _mm_sub_pd(px, x_hi)), zero);
-      const __m128d gy = _mm_max_pd(_mm_max_pd(_mm_sub_pd(y_lo, py), _mm_sub_pd(py, y_hi)), zero);
-      const __m128d fx = _mm_max_pd(_mm_sub_pd(x_hi, px), _mm_sub_pd(px, x_lo));
-      const __m128d fy = _mm_max_pd(_mm_sub_pd(y_hi, py), _mm_sub_pd(py, y_lo));
-      const __m128d near = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(gx, gx), _mm_mul_pd(gy, gy)));
-      const __m128d far = _mm_min_pd(_mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(fx, fx), _mm_mul_pd(fy, fy))), cap);
+      __m128d near, far;
+      kernel::box_distances(kernel::box_lanes(box(k), box(k + 1)), px, px, py, py, &near, &far);
+      far = _mm_min_pd(far, cap);
       const __m128d d = _mm_set_pd(range(k + 1), range(k));
       near_most = _mm_max_pd(near_most, near);
       late = _mm_max_pd(late, _mm_sub_pd(_mm_sub_pd(d, tolerance), far));
@@ -184,11 +175,8 @@ void box_offsets_all(std::size_t count, const BoxOf& box, double x, double y, Bo
 #if defined(__SSE2__)
   const __m128d px = _mm_set1_pd(x), py = _mm_set1_pd(y);
   for (; k + 1 < count; k += 2) {
-    const double* a = box(k);
-    const double* b = box(k + 1);
-    const __m128d ax = _mm_loadu_pd(a), ay = _mm_loadu_pd(a + 2), bx = _mm_loadu_pd(b), by = _mm_loadu_pd(b + 2);
-    const __m128d x_lo = _mm_unpacklo_pd(ax, bx), x_hi = _mm_unpackhi_pd(ax, bx);
-    const __m128d y_lo = _mm_unpacklo_pd(ay, by), y_hi = _mm_unpackhi_pd(ay, by);
+    const kernel::BoxLanes boxes = kernel::box_lanes(box(k), box(k + 1));
+    const __m128d x_lo = boxes.x_lo, x_hi = boxes.x_hi, y_lo = boxes.y_lo, y_hi = boxes.y_hi;
     const __m128d nx = _mm_sub_pd(px, _mm_min_pd(_mm_max_pd(px, x_lo), x_hi));
     const __m128d ny = _mm_sub_pd(py, _mm_min_pd(_mm_max_pd(py, y_lo), y_hi));
     // The farther corner: x_lo where x - x_lo > x_hi - x, else x_hi.
