@@ -97,10 +97,6 @@ struct Member {
   double reach = std::numeric_limits<double>::infinity();
 };
 
-// Whether no emission time fits for any source in the box [x_lo, x_hi] x [y_lo, y_hi]: with the
-// distances between that box and each receiver's box bounded below and above, the latest
-// earliest emission max_i (d_i - tau - far_i) exceeds the earliest latest one min_i (d_i + tau -
-// near_i). With a reach, the distances lie in [near_i, min(far_i, reach)], which must not be empty.
 #if defined(__SSE2__)
 // Two receivers' boxes side by side, one in each lane: a and b point to a box's x_lo, which
 // x_hi, y_lo and y_hi follow.
@@ -168,6 +164,10 @@ inline bool spread_is_empty_packed(const Member<double>* members, int count, dou
 }
 #endif
 
+// Whether no emission time fits for any source in the box [x_lo, x_hi] x [y_lo, y_hi]: with the
+// distances between that box and each receiver's box bounded below and above, the latest
+// earliest emission max_i (d_i - tau - far_i) exceeds the earliest latest one min_i (d_i + tau -
+// near_i). With a reach, the distances lie in [near_i, min(far_i, reach)], which must not be empty.
 template <class Ops, class NT, class Members>
 bool spread_is_empty(const Members& members, int count, double x_lo, double x_hi, double y_lo, double y_hi) {
 #if defined(__SSE2__)

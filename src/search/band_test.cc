@@ -80,8 +80,8 @@ inline void box_reach(double x_lo, double x_hi, double y_lo, double y_hi, double
 // receivers' boxes: the exact condition. `box(k)` points to receiver k's x_lo, which x_hi, y_lo and
 // y_hi follow; `range(k)` is its range; the tolerance `tau` and the `reach` are common to all. No
 // exit at the first receiver that leaves no emission time, and two receivers per packed SSE2
-// instruction: on `tdoa-bench band` (inherited points, every one feasible) 1.5 times faster than
-// that loop with its exits, and the same doubles, so the same verdicts.
+// instruction: on `tdoa-bench band` (inherited points, every one feasible) about 1.3 times faster
+// than that loop with its exits, and the same doubles, so the same verdicts.
 template <class BoxOf, class RangeOf>
 bool emission_fits(std::size_t count, const BoxOf& box, const RangeOf& range, double tau, double reach, double x,
                    double y) {
