@@ -119,23 +119,25 @@ inline void box_distances(const BoxLanes& m, __m128d x_lo, __m128d x_hi, __m128d
   *near = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(gx, gx), _mm_mul_pd(gy, gy)));
   *far = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(fx, fx), _mm_mul_pd(fy, fy)));
 }
+// The larger and the smaller of a register's two lanes.
+inline double lane_max(__m128d v) { return std::max(_mm_cvtsd_f64(v), _mm_cvtsd_f64(_mm_unpackhi_pd(v, v))); }
+inline double lane_min(__m128d v) { return std::min(_mm_cvtsd_f64(v), _mm_cvtsd_f64(_mm_unpackhi_pd(v, v))); }
 #endif
 
 #if defined(__SSE2__)
-// spread_is_empty in double precision, two receivers per packed instruction and no exit before
-// the end: the same doubles, so the same verdicts (the latest lower end only grows and the
-// earliest upper end only shrinks, so comparing them once at the end decides as comparing them
-// after every receiver does).
+// spread_is_empty in double precision, two receivers per packed instruction (an odd last one in
+// both lanes: max and min do not mind a repeat) and no exit before the end: the same doubles, so
+// the same verdicts (the latest lower end only grows and the earliest upper end only shrinks, so
+// comparing them once at the end decides as comparing them after every receiver does).
 inline bool spread_is_empty_packed(const Member<double>* members, int count, double x_lo, double x_hi, double y_lo,
                                    double y_hi) {
   if (!(x_lo <= x_hi && y_lo <= y_hi)) return false;  // NaN: undecided, as the loop below
   const __m128d box_x_lo = _mm_set1_pd(x_lo), box_x_hi = _mm_set1_pd(x_hi);
   const __m128d box_y_lo = _mm_set1_pd(y_lo), box_y_hi = _mm_set1_pd(y_hi);
   __m128d late = _mm_set1_pd(-kInfinity), early = _mm_set1_pd(kInfinity), beyond = _mm_set1_pd(-kInfinity);
-  int i = 0;
-  for (; i + 1 < count; i += 2) {
+  for (int i = 0; i < count; i += 2) {
     const Member<double>& a = members[i];
-    const Member<double>& b = members[i + 1];
+    const Member<double>& b = members[i + 1 < count ? i + 1 : i];
     __m128d nearest, farthest;
     box_distances(box_lanes(&a.x_lo, &b.x_lo), box_x_lo, box_x_hi, box_y_lo, box_y_hi, &nearest, &farthest);
     const __m128d reach = _mm_set_pd(b.reach, a.reach);
@@ -145,22 +147,7 @@ inline bool spread_is_empty_packed(const Member<double>* members, int count, dou
     late = _mm_max_pd(late, _mm_sub_pd(_mm_sub_pd(d, tau), farthest));
     early = _mm_min_pd(early, _mm_sub_pd(_mm_add_pd(d, tau), nearest));
   }
-  double latest = std::max(_mm_cvtsd_f64(late), _mm_cvtsd_f64(_mm_unpackhi_pd(late, late)));
-  double earliest = std::min(_mm_cvtsd_f64(early), _mm_cvtsd_f64(_mm_unpackhi_pd(early, early)));
-  double farthest_out = std::max(_mm_cvtsd_f64(beyond), _mm_cvtsd_f64(_mm_unpackhi_pd(beyond, beyond)));
-  for (; i < count; ++i) {
-    const Member<double>& m = members[i];
-    const double gx = std::max(std::max(x_lo - m.x_hi, m.x_lo - x_hi), 0.0);
-    const double gy = std::max(std::max(y_lo - m.y_hi, m.y_lo - y_hi), 0.0);
-    const double fx = std::max(m.x_hi - x_lo, x_hi - m.x_lo), fy = std::max(m.y_hi - y_lo, y_hi - m.y_lo);
-    double nearest, farthest;
-    two_roots(gx * gx + gy * gy, fx * fx + fy * fy, &nearest, &farthest);
-    farthest = std::min(farthest, m.reach);
-    farthest_out = std::max(farthest_out, nearest - m.reach);
-    latest = std::max(latest, m.d - m.tau - farthest);
-    earliest = std::min(earliest, m.d + m.tau - nearest);
-  }
-  return farthest_out > 0 || earliest < latest;
+  return lane_max(beyond) > 0 || lane_min(early) < lane_max(late);
 }
 #endif
 

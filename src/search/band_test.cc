@@ -80,34 +80,30 @@ inline void box_reach(double x_lo, double x_hi, double y_lo, double y_hi, double
 // receivers' boxes: the exact condition. `box(k)` points to receiver k's x_lo, which x_hi, y_lo and
 // y_hi follow; `range(k)` is its range; the tolerance `tau` and the `reach` are common to all. No
 // exit at the first receiver that leaves no emission time, and two receivers per packed SSE2
-// instruction: on `tdoa-bench band` (inherited points, every one feasible) about 1.3 times faster
-// than that loop with its exits, and the same doubles, so the same verdicts.
+// instruction (an odd last one in both lanes: max and min do not mind a repeat): on
+// `tdoa-bench band` (inherited points, every one feasible) about 1.3 times faster than that loop
+// with its exits, and the same doubles, so the same verdicts.
 template <class BoxOf, class RangeOf>
 bool emission_fits(std::size_t count, const BoxOf& box, const RangeOf& range, double tau, double reach, double x,
                    double y) {
   if (!(std::isfinite(x) && std::isfinite(y))) return false;
-  double latest = -kernel::kInfinity, earliest = kernel::kInfinity, nearest = 0;
-  std::size_t k = 0;
 #if defined(__SSE2__)
-  if (count >= 2) {
-    const __m128d px = _mm_set1_pd(x), py = _mm_set1_pd(y), zero = _mm_setzero_pd(), cap = _mm_set1_pd(reach);
-    const __m128d tolerance = _mm_set1_pd(tau);
-    __m128d late = _mm_set1_pd(-kernel::kInfinity), early = _mm_set1_pd(kernel::kInfinity), near_most = zero;
-    for (; k + 1 < count; k += 2) {
-      __m128d near, far;
-      kernel::box_distances(kernel::box_lanes(box(k), box(k + 1)), px, px, py, py, &near, &far);
-      far = _mm_min_pd(far, cap);
-      const __m128d d = _mm_set_pd(range(k + 1), range(k));
-      near_most = _mm_max_pd(near_most, near);
-      late = _mm_max_pd(late, _mm_sub_pd(_mm_sub_pd(d, tolerance), far));
-      early = _mm_min_pd(early, _mm_sub_pd(_mm_add_pd(d, tolerance), near));
-    }
-    latest = std::max(_mm_cvtsd_f64(late), _mm_cvtsd_f64(_mm_unpackhi_pd(late, late)));
-    earliest = std::min(_mm_cvtsd_f64(early), _mm_cvtsd_f64(_mm_unpackhi_pd(early, early)));
-    nearest = std::max(_mm_cvtsd_f64(near_most), _mm_cvtsd_f64(_mm_unpackhi_pd(near_most, near_most)));
+  const __m128d px = _mm_set1_pd(x), py = _mm_set1_pd(y), cap = _mm_set1_pd(reach), tolerance = _mm_set1_pd(tau);
+  __m128d late = _mm_set1_pd(-kernel::kInfinity), early = _mm_set1_pd(kernel::kInfinity), near_most = _mm_setzero_pd();
+  for (std::size_t k = 0; k < count; k += 2) {
+    const std::size_t l = k + 1 < count ? k + 1 : k;  // an odd last receiver in both lanes
+    __m128d near, far;
+    kernel::box_distances(kernel::box_lanes(box(k), box(l)), px, px, py, py, &near, &far);
+    far = _mm_min_pd(far, cap);
+    const __m128d d = _mm_set_pd(range(l), range(k));
+    near_most = _mm_max_pd(near_most, near);
+    late = _mm_max_pd(late, _mm_sub_pd(_mm_sub_pd(d, tolerance), far));
+    early = _mm_min_pd(early, _mm_sub_pd(_mm_add_pd(d, tolerance), near));
   }
-#endif
-  for (; k < count; ++k) {
+  return kernel::lane_max(near_most) <= reach && kernel::lane_max(late) <= kernel::lane_min(early);
+#else
+  double latest = -kernel::kInfinity, earliest = kernel::kInfinity, nearest = 0;
+  for (std::size_t k = 0; k < count; ++k) {
     const double* r = box(k);
     double near, far;
     box_reach(r[0], r[1], r[2], r[3], x, y, &near, &far);
@@ -116,6 +112,7 @@ bool emission_fits(std::size_t count, const BoxOf& box, const RangeOf& range, do
     earliest = std::min(earliest, range(k) + tau - near);
   }
   return nearest <= reach && latest <= earliest;
+#endif
 }
 
 // Receivers' boxes are read from their x_lo on.
