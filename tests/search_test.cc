@@ -454,10 +454,17 @@ TEST(BandTest, CentreSourceExplainsTheCentresExactly) {
   EXPECT_NEAR(point[1], -1.1, 1e-2);
 }
 
+// Whether a source region (in its own frame, band_test.h) holds the point (x, y).
+bool region_holds(const search::SourceRegion& region, double x, double y) {
+  const double alpha = x * region.a + y * region.b, beta = y * region.a - x * region.b;
+  return region.box.x_lo <= alpha && alpha <= region.box.x_hi && region.box.y_lo <= beta && beta <= region.box.y_hi;
+}
+
 // A source region computed within a known enclosure searches only the directions and distances
-// that reach it: it still holds the source wherever the enclosure does, in every direction from
-// the focus (also across t = 0, below and to the right of it), and an enclosure on the far side
-// leaves nothing.
+// that reach it, and keeps the enclosure's frame: it still holds the source wherever the
+// enclosure does, in every direction from the focus (also across t = 0, below and to the right of
+// it), whether the enclosure is axis-aligned or turned, and an enclosure on the far side leaves
+// nothing.
 TEST(BandTest, SourceRegionWithinAKnownEnclosure) {
   BandProblem problem;
   problem.eps = 1e-6;
@@ -471,22 +478,77 @@ TEST(BandTest, SourceRegionWithinAKnownEnclosure) {
     std::vector<double> times;
     for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy));
     const SignalData signal = signal_of(times);
-    search::PlaneBox region;
+    search::SourceRegion region;
     if (tester.source_region(signal, boxes, &region) != search::RegionVerdict::kFound) continue;
     ++found;
-    EXPECT_TRUE(region.x_lo <= sx && sx <= region.x_hi && region.y_lo <= sy && sy <= region.y_hi) << "k " << k;
-    for (const double half : {0.5, 0.05, 1e-3}) {
-      const search::PlaneBox within{sx - half, sx + half, sy - half, sy + half};
-      search::PlaneBox narrow;
-      ASSERT_EQ(tester.source_region(signal, boxes, &narrow, &within), search::RegionVerdict::kFound) << "k " << k;
-      EXPECT_TRUE(narrow.x_lo <= sx && sx <= narrow.x_hi && narrow.y_lo <= sy && sy <= narrow.y_hi)
-          << "k " << k << " half " << half;
+    EXPECT_TRUE(region_holds(region, sx, sy)) << "k " << k;
+    for (const double turn : {0.0, 0.3}) {
+      const double a = std::cos(turn), b = std::sin(turn);
+      for (const double half : {0.5, 0.05, 1e-3}) {
+        const double alpha = sx * a + sy * b, beta = sy * a - sx * b;
+        const search::SourceRegion within{a, b, {alpha - half, alpha + half, beta - half, beta + half}};
+        search::SourceRegion narrow;
+        ASSERT_EQ(tester.source_region(signal, boxes, &narrow, &within), search::RegionVerdict::kFound) << "k " << k;
+        EXPECT_EQ(narrow.a, a);
+        EXPECT_EQ(narrow.b, b);
+        EXPECT_TRUE(region_holds(narrow, sx, sy)) << "k " << k << " half " << half << " turn " << turn;
+      }
     }
-    const search::PlaneBox opposite{-sx - 0.05, -sx + 0.05, -sy - 0.05, -sy + 0.05};
-    search::PlaneBox none;
+    const search::SourceRegion opposite{1, 0, {-sx - 0.05, -sx + 0.05, -sy - 0.05, -sy + 0.05}};
+    search::SourceRegion none;
     EXPECT_NE(tester.source_region(signal, boxes, &none, &opposite), search::RegionVerdict::kFound) << "k " << k;
   }
   EXPECT_GE(found, 48);
+}
+
+// A source that the receivers localize poorly (far from a compact array, in wide receiver boxes)
+// has a sliver of feasible positions. The region's own frame follows the sliver: it holds every
+// point of a fine grid that explains the signal (brute force), is several times thinner across
+// than along, and its axis-aligned hull (region_hull) holds the region's corners.
+TEST(BandTest, SourceRegionFollowsTheSliver) {
+  BandProblem problem;
+  problem.eps = 1e-9;
+  problem.extent = 4;
+  BandTester tester(problem);
+  // The focus (receiver 1) amid the others, so that the slivers run along the cones from it.
+  const std::vector<ReceiverBox> boxes = {point_box(0, 0), point_box(0.3, 0, 1e-3), point_box(-0.15, 0.26, 1e-3),
+                                          point_box(-0.15, -0.26, 1e-3)};
+  int found = 0, slivers = 0;
+  for (int k = 0; k < 8; ++k) {
+    const double angle = 2 * std::numbers::pi * (k + 0.3) / 8;
+    const double sx = 1.6 * std::cos(angle), sy = 1.6 * std::sin(angle);
+    std::vector<double> times;
+    for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy));
+    const SignalData signal = signal_of(times);
+    search::SourceRegion region;
+    const search::RegionVerdict verdict = tester.source_region(signal, boxes, &region);
+    ASSERT_NE(verdict, search::RegionVerdict::kEmpty) << "k " << k;
+    if (verdict == search::RegionVerdict::kTooWide) continue;  // more than 32 cones as fine as the boxes
+    ++found;
+    EXPECT_NEAR(std::hypot(region.a, region.b), 1, 1e-12);
+    const double along = region.box.x_hi - region.box.x_lo, across = region.box.y_hi - region.box.y_lo;
+    slivers += along > 4 * across;
+    const search::PlaneBox hull = search::region_hull(region);
+    for (const double alpha : {region.box.x_lo, region.box.x_hi}) {
+      for (const double beta : {region.box.y_lo, region.box.y_hi}) {
+        const double x = alpha * region.a - beta * region.b, y = alpha * region.b + beta * region.a;
+        EXPECT_TRUE(hull.x_lo <= x && x <= hull.x_hi && hull.y_lo <= y && y <= hull.y_hi) << "k " << k;
+      }
+    }
+    int explaining = 0;
+    for (int i = 0; i <= 200; ++i) {
+      for (int j = 0; j <= 200; ++j) {
+        const double x = hull.x_lo - 0.1 + (hull.x_hi - hull.x_lo + 0.2) * i / 200;
+        const double y = hull.y_lo - 0.1 + (hull.y_hi - hull.y_lo + 0.2) * j / 200;
+        if (!explains_in_boxes(boxes, signal, problem.eps, x, y)) continue;
+        ++explaining;
+        EXPECT_TRUE(region_holds(region, x, y)) << "k " << k << " at " << x << ", " << y;
+      }
+    }
+    EXPECT_GT(explaining, 0) << "k " << k;
+  }
+  EXPECT_GE(found, 6);
+  EXPECT_EQ(slivers, found);
 }
 
 // A receiver box is pruned for lying beyond the extent only when certainly beyond: a box whose
@@ -653,13 +715,13 @@ NarrowingCase narrowing_case(std::uint64_t seed, double noise, int receivers = 4
 // Narrows the cell: source regions by the cones, then interval Newton steps while they gain.
 search::Narrowing narrow(const NarrowingCase& c, std::vector<double>* lo, std::vector<double>* hi) {
   BandTester tester(c.problem);
-  std::vector<search::PlaneBox> regions(c.signals.size());
+  std::vector<search::SourceRegion> regions(c.signals.size());
   const int n = static_cast<int>(lo->size() + 3) / 2;
   const std::vector<ReceiverBox> boxes = cell_boxes(*lo, *hi, n);
   for (std::size_t j = 0; j < c.signals.size(); ++j) {
     const search::RegionVerdict verdict = tester.source_region(c.signals[j], boxes, &regions[j]);
     if (verdict == search::RegionVerdict::kEmpty) return search::Narrowing::kEmpty;
-    if (verdict == search::RegionVerdict::kTooWide) regions[j].x_lo = std::nan("");
+    if (verdict == search::RegionVerdict::kTooWide) regions[j].box.x_lo = std::nan("");
   }
   search::Narrowing outcome = search::Narrowing::kSame;
   for (int round = 0; round < 8; ++round) {
@@ -695,8 +757,10 @@ TEST(Narrowing, KeepsTheTruthAndShrinksCellsAroundIt) {
             EXPECT_GE(hi[k], c.truth(static_cast<Eigen::Index>(k))) << "seed " << seed << " radius " << radius;
           }
           // Newton's basin depends on the conditioning: seed 20002 has three receivers close to one
-          // line, so it converges only from smaller cells.
-          if (noise == 0 && (radius <= 1e-4 || (radius <= 1e-3 && seed != 20002))) {
+          // line, so it converges only from smaller cells. From radius 3e-3 the others converge
+          // only with the source regions in frames along their slivers (with axis-aligned regions
+          // none of the three did, the second-order terms of the regions' long sides too wide).
+          if (noise == 0 && (radius <= 1e-3 || (radius <= 3e-3 && seed != 20002))) {
             for (std::size_t k = 0; k < 5; ++k) EXPECT_LT(hi[k] - lo[k], 1e-6) << "seed " << seed << " radius " << radius;
           }
           ++checked;

@@ -118,21 +118,59 @@ bool BandTester::certify_last_empty_exactly(const SignalData& signal, const std:
   return exactly_empty(problem_, signal, boxes, members_.data(), pieces);
 }
 
+PlaneBox region_hull(const SourceRegion& region) {
+  CGAL::Protect_FPU_rounding<true> protect;
+  const Interval alpha(region.box.x_lo, region.box.x_hi), beta(region.box.y_lo, region.box.y_hi);
+  const Interval length2 = Interval(region.a) * region.a + Interval(region.b) * region.b;
+  const Interval x = (alpha * region.a - beta * region.b) / length2, y = (alpha * region.b + beta * region.a) / length2;
+  return {x.inf(), x.sup(), y.inf(), y.sup()};
+}
+
+namespace {
+
+// The range of S . w over a cone's sector {C + rho e : e a unit direction of the cone [t0, t1],
+// rho in [rho_lo, rho_hi]}. Over the cone (at most 45 degrees) e . w is least and greatest at its
+// ends, unless w points into it (then it reaches |w|) or -w does (-|w|).
+Interval sector_projection(const Interval& cx, const Interval& cy, double t0, double t1, double rho_lo, double rho_hi,
+                           double wx, double wy) {
+  double p0x, p0y, p1x, p1y;
+  kernel::square_point(t0, &p0x, &p0y);
+  kernel::square_point(t1 >= 8 ? t1 - 8 : t1, &p1x, &p1y);
+  Interval n0, n1;
+  upward_sqrt2(Interval(p0x) * p0x + Interval(p0y) * p0y, Interval(p1x) * p1x + Interval(p1y) * p1y, &n0, &n1);
+  const Interval end0 = (Interval(p0x) * wx + Interval(p0y) * wy) / n0;
+  const Interval end1 = (Interval(p1x) * wx + Interval(p1y) * wy) / n1;
+  double lo = std::min(end0.inf(), end1.inf()), hi = std::max(end0.sup(), end1.sup());
+  // w points into the cone when it lies counter-clockwise of p0 and clockwise of p1.
+  const Interval after0 = Interval(p0x) * wy - Interval(p0y) * wx, before1 = Interval(wx) * p1y - Interval(wy) * p1x;
+  const double length = upward_sqrt(Interval(wx) * wx + Interval(wy) * wy).sup();
+  if (after0.sup() >= 0 && before1.sup() >= 0) hi = std::max(hi, length);
+  if (after0.inf() <= 0 && before1.inf() <= 0) lo = std::min(lo, -length);
+  return cx * wx + cy * wy + Interval(rho_lo, rho_hi) * Interval(lo, hi);
+}
+
+}  // namespace
+
 RegionVerdict BandTester::certify_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes,
-                                         PlaneBox* region) const {
+                                         SourceRegion* region) const {
   CGAL::Protect_FPU_rounding<true> protect;
   const IntervalSignal s = interval_signal(problem_, signal, boxes);
   PlaneBox hull{kernel::kInfinity, -kernel::kInfinity, kernel::kInfinity, -kernel::kInfinity};
-  // Adds the sector of a cone unless the intervals prove it empty.
+  const double a = region->a, b = region->b;
+  // Adds the sector of a cone unless the intervals prove it empty: its coordinates along t = (a, b)
+  // and n = (-b, a).
   auto add = [&](double t0, double t1, double rho0, double rho1) {
-    double box[4];
+    double box[4], rho[2];
     if (!kernel::cone_sector<IntervalOps, Interval>(s.bands, s.count, s.members, t0, t1, rho0, std::min(rho1, s.rho_max),
-                                                    box)) {
+                                                    box, rho)) {
       return;
     }
     if (kernel::spread_is_empty<IntervalOps, Interval>(s.members, s.count + 1, box[0], box[1], box[2], box[3])) return;
-    hull.x_lo = std::min(hull.x_lo, box[0]), hull.x_hi = std::max(hull.x_hi, box[1]);
-    hull.y_lo = std::min(hull.y_lo, box[2]), hull.y_hi = std::max(hull.y_hi, box[3]);
+    const Interval cx(s.members[0].cx), cy(s.members[0].cy);
+    const Interval alpha = sector_projection(cx, cy, t0, t1, rho[0], rho[1], a, b);
+    const Interval beta = sector_projection(cx, cy, t0, t1, rho[0], rho[1], -b, a);
+    hull.x_lo = std::min(hull.x_lo, alpha.inf()), hull.x_hi = std::max(hull.x_hi, alpha.sup());
+    hull.y_lo = std::min(hull.y_lo, beta.inf()), hull.y_hi = std::max(hull.y_hi, beta.sup());
   };
   for (const Cone& leaf : open_leaves_) add(leaf.t0, leaf.t1, leaf.rho0, leaf.rho1);
   // An empty cone the intervals cannot decide adds its sector: the region stays an enclosure.
@@ -140,12 +178,12 @@ RegionVerdict BandTester::certify_region(const SignalData& signal, const std::ve
     add(piece.t0, piece.t1, piece.rho0, piece.rho1);
     return true;
   });
-  // Sources lie within the extent of receiver 1, the origin.
-  const double r = problem_.extent;
+  // Sources lie within the extent of receiver 1, the origin: |S . t| <= R |t|, likewise for n.
+  const double r = (Interval(problem_.extent) * upward_sqrt(Interval(a) * a + Interval(b) * b)).sup();
   hull.x_lo = std::max(hull.x_lo, -r), hull.x_hi = std::min(hull.x_hi, r);
   hull.y_lo = std::max(hull.y_lo, -r), hull.y_hi = std::min(hull.y_hi, r);
   if (!(hull.x_lo <= hull.x_hi && hull.y_lo <= hull.y_hi)) return RegionVerdict::kEmpty;
-  *region = hull;
+  region->box = hull;
   return RegionVerdict::kFound;
 }
 

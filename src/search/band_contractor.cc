@@ -136,11 +136,12 @@ void left_null_vectors(double* j, std::size_t k, double* null, double* reflector
 }
 
 // One signal linearized over the cell: e_i = |M_i - S| + w - d_i for its heard receivers, entries
-// [first, first + count) of the scratch arrays.
+// [first, first + count) of the scratch arrays. The source in its region's frame (band_test.h):
+// S = (alpha t + beta n) / |t|^2.
 struct Linearized {
   std::size_t signal = 0, first = 0, count = 0;
-  Interval dsx, dsy, dw;  // the source and emission boxes less their centres
-  double sx0 = 0, sy0 = 0, w0 = 0;
+  Interval dalpha, dbeta, dw;  // the source's coordinates and emission less their centres
+  double alpha0 = 0, beta0 = 0, w0 = 0;
   bool inverted = false;  // the pseudo-inverse of the centre matrix exists
 };
 
@@ -149,10 +150,12 @@ struct Scratch {
   std::vector<Interval> mx, my;
   std::vector<double> m0x, m0y, centre;
   std::vector<Linearized> terms;
-  // Per entry of every term (its signal's heard receivers in order): (M_i - S) / |M_i - S| over
-  // the boxes (d e_i / d M_i), e_i at the centre; per term, 3 rows per entry of the centre's d e / d (Sx, Sy, w) (row-major,
-  // count x 3), its pseudo-inverse (3 x count) and left null vectors ((count - 3) x count).
-  std::vector<Interval> ux, uy, e0;
+  // Per entry of every term (its signal's heard receivers in order): u = (M_i - S) / |M_i - S|
+  // over the boxes (d e_i / d M_i), d e_i / d alpha and d e_i / d beta (-u . t / |t|^2 and
+  // -u . n / |t|^2), e_i at the centre; per term, 3 rows per entry of the centre's
+  // d e / d (alpha, beta, w) (row-major, count x 3), its pseudo-inverse (3 x count) and left null
+  // vectors ((count - 3) x count).
+  std::vector<Interval> ux, uy, ualpha, ubeta, e0;
   std::vector<double> jc, pinv, null;
   std::vector<double> work, normal;
   std::vector<Interval> a, b, dm, g, beta, jacobian, rhs, offsets, row, coefficient;
@@ -343,7 +346,7 @@ bool dual_rows(const double* p, const double* v, const std::vector<Interval>& ja
 }  // namespace
 
 Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>& signals, int n,
-                      std::vector<double>* lo, std::vector<double>* hi, std::vector<PlaneBox>* regions) {
+                      std::vector<double>* lo, std::vector<double>* hi, std::vector<SourceRegion>* regions) {
   thread_local Scratch s;
   CGAL::Protect_FPU_rounding<true> protect;
   const Interval c = speed_per_unit(problem);
@@ -370,13 +373,15 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
 
   // Linearize every signal that has a source region.
   s.terms.clear();
-  s.ux.clear(), s.uy.clear(), s.e0.clear();
+  s.ux.clear(), s.uy.clear(), s.ualpha.clear(), s.ubeta.clear(), s.e0.clear();
   s.jc.clear(), s.pinv.clear(), s.null.clear();
   for (std::size_t j = 0; j < signals.size(); ++j) {
-    PlaneBox& region = (*regions)[j];
-    if (std::isnan(region.x_lo)) continue;
+    SourceRegion& region = (*regions)[j];
+    if (std::isnan(region.box.x_lo)) continue;
     const SignalData& signal = signals[j];
-    const Interval sx(region.x_lo, region.x_hi), sy(region.y_lo, region.y_hi);
+    const double a = region.a, b = region.b;
+    const Interval length2 = Interval(a) * a + Interval(b) * b, length = upward_sqrt(length2);
+    const Interval alpha(region.box.x_lo, region.box.x_hi), beta(region.box.y_lo, region.box.y_hi);
     Linearized t;
     t.signal = j;
     t.first = s.ux.size();
@@ -388,28 +393,42 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
     for (std::size_t q = 0; q < k; ++q) {
       const auto i = static_cast<std::size_t>(signal.heard[q]);
       const Interval range = c * Interval(signal.time[q]);
-      const Interval dx = s.mx[i] - sx, dy = s.my[i] - sy;
-      const Interval distance = upward_sqrt(CGAL::square(dx) + CGAL::square(dy));
+      // M_i - S along t and n, and its length.
+      const Interval along = s.mx[i] * a + s.my[i] * b - alpha, across = s.my[i] * a - s.mx[i] * b - beta;
+      const Interval distance = upward_sqrt((CGAL::square(along) + CGAL::square(across)) / length2);
       if (!intersect(&w, range + allowed - distance)) return Narrowing::kEmpty;
       if (distance.inf() <= 0) usable = false;
       if (!usable) continue;
-      Interval ux = dx / distance, uy = dy / distance;
+      // u . n and u . t, the latter from (u . t)^2 + (u . n)^2 = |t|^2 where its sign is known:
+      // along a sliver the distance and `along` change together, and their quotient would lose that.
+      Interval un = across / distance, ut = along / distance;
+      intersect(&un, Interval(-length.sup(), length.sup()));
+      if (along.inf() > 0 || along.sup() < 0) {
+        const Interval rest = length2 - CGAL::square(un);
+        const Interval root = upward_sqrt(Interval(std::max(rest.inf(), 0.0), std::max(rest.sup(), 0.0)));
+        intersect(&ut, along.inf() > 0 ? root : -root);
+      }
+      intersect(&ut, Interval(-length.sup(), length.sup()));
+      Interval ux = (ut * a - un * b) / length2, uy = (ut * b + un * a) / length2;
       intersect(&ux, Interval(-1, 1)), intersect(&uy, Interval(-1, 1));
       s.ux.push_back(ux), s.uy.push_back(uy);
+      s.ualpha.push_back(-ut / length2), s.ubeta.push_back(-un / length2);
     }
     if (!usable) {
-      region.x_lo = std::nan("");  // a receiver box may touch the source: let the cones retry later
-      s.ux.resize(t.first), s.uy.resize(t.first);
+      region.box.x_lo = std::nan("");  // a receiver box may touch the source: let the cones retry later
+      s.ux.resize(t.first), s.uy.resize(t.first), s.ualpha.resize(t.first), s.ubeta.resize(t.first);
       continue;
     }
-    t.sx0 = middle(sx), t.sy0 = middle(sy), t.w0 = middle(w);
-    t.dsx = sx - t.sx0, t.dsy = sy - t.sy0, t.dw = w - t.w0;
+    t.alpha0 = middle(alpha), t.beta0 = middle(beta), t.w0 = middle(w);
+    t.dalpha = alpha - t.alpha0, t.dbeta = beta - t.beta0, t.dw = w - t.w0;
+    const Interval sx0 = (Interval(t.alpha0) * a - Interval(t.beta0) * b) / length2;
+    const Interval sy0 = (Interval(t.alpha0) * b + Interval(t.beta0) * a) / length2;
     const std::size_t jc_first = s.jc.size();
     for (std::size_t q = 0; q < k; ++q) {
       const auto i = static_cast<std::size_t>(signal.heard[q]);
-      s.e0.push_back(upward_sqrt(CGAL::square(Interval(s.m0x[i]) - t.sx0) + CGAL::square(Interval(s.m0y[i]) - t.sy0)) +
-                     t.w0 - c * Interval(signal.time[q]));
-      s.jc.insert(s.jc.end(), {-middle(s.ux[t.first + q]), -middle(s.uy[t.first + q]), 1.0});
+      s.e0.push_back(upward_sqrt(CGAL::square(s.m0x[i] - sx0) + CGAL::square(s.m0y[i] - sy0)) + t.w0 -
+                     c * Interval(signal.time[q]));
+      s.jc.insert(s.jc.end(), {middle(s.ualpha[t.first + q]), middle(s.ubeta[t.first + q]), 1.0});
     }
     // Its pseudo-inverse (the sources' preconditioner) and left null vectors (the receiver rows).
     s.pinv.resize(s.pinv.size() + 3 * k);
@@ -434,7 +453,7 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
     for (std::size_t v = 0; v + 3 < k; ++v, null_at += k) {
       const double* q = s.null.data() + null_at;
       s.row.assign(d, Interval(0));
-      Interval rhs(0), source_x(0), source_y(0), emission(0);
+      Interval rhs(0), source_alpha(0), source_beta(0), emission(0);
       for (std::size_t r = 0; r < k; ++r) {
         const double weight = q[r];
         const std::size_t e = t.first + r;
@@ -442,11 +461,11 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
         if (gauge_x_index(i) >= 0) s.row[static_cast<std::size_t>(gauge_x_index(i))] += weight * s.ux[e];
         if (gauge_y_index(i) >= 0) s.row[static_cast<std::size_t>(gauge_y_index(i))] += weight * s.uy[e];
         rhs += weight * (allowed - s.e0[e]);
-        source_x -= weight * s.ux[e];
-        source_y -= weight * s.uy[e];
+        source_alpha += weight * s.ualpha[e];
+        source_beta += weight * s.ubeta[e];
         emission += Interval(weight);
       }
-      rhs -= source_x * t.dsx + source_y * t.dsy + emission * t.dw;
+      rhs -= source_alpha * t.dalpha + source_beta * t.dbeta + emission * t.dw;
       s.a.insert(s.a.end(), s.row.begin(), s.row.end());
       s.b.push_back(rhs);
     }
@@ -501,20 +520,20 @@ Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>&
     for (std::size_t q = 0; q < k; ++q) {
       const std::size_t e = t.first + q;
       const int i = signals[t.signal].heard[q];
-      s.jacobian[q * 3] = -s.ux[e], s.jacobian[q * 3 + 1] = -s.uy[e], s.jacobian[q * 3 + 2] = Interval(1);
+      s.jacobian[q * 3] = s.ualpha[e], s.jacobian[q * 3 + 1] = s.ubeta[e], s.jacobian[q * 3 + 2] = Interval(1);
       Interval moved(0);
       if (gauge_x_index(i) >= 0) moved += s.ux[e] * s.dm[static_cast<std::size_t>(gauge_x_index(i))];
       if (gauge_y_index(i) >= 0) moved += s.uy[e] * s.dm[static_cast<std::size_t>(gauge_y_index(i))];
       s.rhs[q] = allowed - s.e0[e] - moved;
     }
-    s.offsets.assign({t.dsx, t.dsy, t.dw});
+    s.offsets.assign({t.dalpha, t.dbeta, t.dw});
     precondition(p, s.jacobian, s.rhs, 3, &s.g, &s.beta);
     if (!gauss_seidel(s.g, s.beta, &s.offsets)) return Narrowing::kEmpty;
     if (k == 4 && !dual_rows(p, v, s.jacobian, s.rhs, &s.offsets)) return Narrowing::kEmpty;
-    PlaneBox& region = (*regions)[t.signal];
-    const Interval sx = s.offsets[0] + t.sx0, sy = s.offsets[1] + t.sy0;
-    const PlaneBox narrowed{std::max(region.x_lo, sx.inf()), std::min(region.x_hi, sx.sup()),
-                            std::max(region.y_lo, sy.inf()), std::min(region.y_hi, sy.sup())};
+    PlaneBox& region = (*regions)[t.signal].box;
+    const Interval alpha = s.offsets[0] + t.alpha0, beta = s.offsets[1] + t.beta0;
+    const PlaneBox narrowed{std::max(region.x_lo, alpha.inf()), std::min(region.x_hi, alpha.sup()),
+                            std::max(region.y_lo, beta.inf()), std::min(region.y_hi, beta.sup())};
     if (!(narrowed.x_lo <= narrowed.x_hi && narrowed.y_lo <= narrowed.y_hi)) return Narrowing::kEmpty;
     if (narrowed.x_lo > region.x_lo || narrowed.x_hi < region.x_hi || narrowed.y_lo > region.y_lo ||
         narrowed.y_hi < region.y_hi) {

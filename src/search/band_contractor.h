@@ -3,7 +3,7 @@
 // eliminated signal by signal. Near a solution it shrinks a cell quadratically, where bisection
 // alone would leave the cluster of boxes around it that no per-box test can discard.
 //
-// Each signal j needs an enclosure of its source, a PlaneBox from BandTester::source_region or
+// Each signal j needs an enclosure of its source, a SourceRegion from BandTester::source_region or
 // from an earlier step on an enclosing cell. With it, the emission w_j lies in the intersection
 // of d_ij +- c eps - |M_i - S_j| over the boxes, and the mean value theorem over the cell gives
 //     e(z) in e(z0) + [J](z - z0)   for every z = (M, S_j, w_j) in the boxes, z0 their centre.
@@ -32,8 +32,9 @@ enum class Narrowing {
 
 // The receivers' gauge coordinates: receiver 1 at the origin, receiver 2 (x, 0), then (x, y).
 // `lo`, `hi`: the cell (2n - 3 coordinates). `regions[j]`: signal j's source enclosure, with
-// x_lo = NaN where there is none (that signal then does not take part). Both are narrowed in place.
+// box.x_lo = NaN where there is none (that signal then does not take part). Both are narrowed in
+// place; a region keeps its frame.
 Narrowing narrow_cell(const BandProblem& problem, const std::vector<SignalData>& signals, int n,
-                      std::vector<double>* lo, std::vector<double>* hi, std::vector<PlaneBox>* regions);
+                      std::vector<double>* lo, std::vector<double>* hi, std::vector<SourceRegion>* regions);
 
 }  // namespace tdoa::search

@@ -39,7 +39,9 @@ constexpr double kRefreshRegions = 4;
 // 1.1 to 1.25 times less time).
 constexpr double kTooWideBackOff = 4;
 constexpr double kBackOff = 16;           // after a round that gains nothing, wait until the radius is this much smaller
-constexpr std::size_t kRegionSlots = 5;   // x_lo, x_hi, y_lo, y_hi, radius of the cell enclosed at
+// Per signal: its source region's frame (a, b), its box (alpha_lo, alpha_hi, beta_lo, beta_hi;
+// band_test.h) and the radius of the cell it was enclosed at.
+constexpr std::size_t kRegionSlots = 7;
 
 class BandReceiverSide;
 
@@ -58,7 +60,7 @@ class BandCellTest : public CellTest {
   BandTester tester_;
   double width_ = 0;
   std::vector<ReceiverBox> boxes_;
-  std::vector<PlaneBox> regions_;
+  std::vector<SourceRegion> regions_;
   std::vector<double> sources_;  // per signal, the source its test found in the last cell (NaN: none)
   std::vector<double> smear_;
 };
@@ -93,7 +95,7 @@ class BandReceiverSide : public Side {
     cell.hi.assign(static_cast<std::size_t>(2 * n_ - 3), r);
     cell.lo[0] = 0;  // receiver 2 on the positive x-axis
     if (n_ >= 3) cell.lo[2] = 0;  // receiver 3 in the upper half plane
-    // Per signal: the direction last found feasible; then its source region (x_lo NaN: none yet)
+    // Per signal: the direction last found feasible; then its source region (alpha_lo NaN: none yet)
     // and the cell radius at which the cones enclosed it.
     cell.witness.assign(signals_.size(), 0.5);
     cell.witness.resize((1 + kRegionSlots) * signals_.size(), std::nan(""));
@@ -209,20 +211,21 @@ bool BandCellTest::narrow(Cell& cell) {
     const double radius = half_width(cell);
     for (std::size_t j = 0; j < m; ++j) {
       double* stored = &cell.witness[m + kRegionSlots * j];
-      PlaneBox& region = regions_[j];
-      region = {stored[0], stored[1], stored[2], stored[3]};
-      if (!std::isnan(region.x_lo) && !(radius * kRefreshRegions <= stored[4])) continue;
-      PlaneBox fresh;
-      const RegionVerdict verdict =
-          tester_.source_region(signals[j], boxes_, &fresh, std::isnan(region.x_lo) ? nullptr : &region);
+      SourceRegion& region = regions_[j];
+      region = {stored[0], stored[1], {stored[2], stored[3], stored[4], stored[5]}};
+      const bool known = !std::isnan(region.box.x_lo);
+      if (known && !(radius * kRefreshRegions <= stored[6])) continue;
+      SourceRegion fresh;
+      const RegionVerdict verdict = tester_.source_region(signals[j], boxes_, &fresh, known ? &region : nullptr);
       if (verdict == RegionVerdict::kEmpty) return false;
-      stored[4] = verdict == RegionVerdict::kTooWide ? radius / kTooWideBackOff : radius;
+      stored[6] = verdict == RegionVerdict::kTooWide ? radius / kTooWideBackOff : radius;
       if (verdict == RegionVerdict::kFound) {
-        // Both enclose the sources: keep their intersection.
-        if (std::isnan(region.x_lo)) region = fresh;
-        region = {std::max(region.x_lo, fresh.x_lo), std::min(region.x_hi, fresh.x_hi),
-                  std::max(region.y_lo, fresh.y_lo), std::min(region.y_hi, fresh.y_hi)};
-        if (!(region.x_lo <= region.x_hi && region.y_lo <= region.y_hi)) return false;
+        // Both enclose the sources, in the same frame: keep their intersection.
+        if (!known) region = fresh;
+        PlaneBox& box = region.box;
+        box = {std::max(box.x_lo, fresh.box.x_lo), std::min(box.x_hi, fresh.box.x_hi),
+               std::max(box.y_lo, fresh.box.y_lo), std::min(box.y_hi, fresh.box.y_hi)};
+        if (!(box.x_lo <= box.x_hi && box.y_lo <= box.y_hi)) return false;
       }
     }
     const double before = width_sum();
@@ -230,7 +233,9 @@ bool BandCellTest::narrow(Cell& cell) {
     if (outcome == Narrowing::kEmpty) return false;
     for (std::size_t j = 0; j < m; ++j) {
       double* stored = &cell.witness[m + kRegionSlots * j];
-      stored[0] = regions_[j].x_lo, stored[1] = regions_[j].x_hi, stored[2] = regions_[j].y_lo, stored[3] = regions_[j].y_hi;
+      const SourceRegion& region = regions_[j];
+      stored[0] = region.a, stored[1] = region.b;
+      stored[2] = region.box.x_lo, stored[3] = region.box.x_hi, stored[4] = region.box.y_lo, stored[5] = region.box.y_hi;
     }
     side_.receiver_boxes(cell.lo, cell.hi, &boxes_);
     if (outcome == Narrowing::kSame || width_sum() > kEnoughShrink * before) {

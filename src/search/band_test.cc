@@ -515,7 +515,7 @@ bool BandTester::cones_towards(const PlaneBox& within, double fx, double fy) {
 }
 
 RegionVerdict BandTester::source_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes,
-                                        PlaneBox* region, const PlaneBox* within) {
+                                        SourceRegion* region, const SourceRegion* within) {
   double rho_max;
   const int count = prepare(signal, boxes, &rho_max);
   Band<double>* b = bands_.data();
@@ -528,7 +528,7 @@ RegionVerdict BandTester::source_region(const SignalData& signal, const std::vec
   empty_leaves_.clear();
   open_leaves_.clear();
   int max_depth = kMaxConeDepth;
-  if (within == nullptr || !cones_towards(*within, m[0].cx, m[0].cy)) {
+  if (within == nullptr || !cones_towards(region_hull(*within), m[0].cx, m[0].cy)) {
     for (int c = kInitialCones - 1; c >= 0; --c) stack_.push_back({c * 1.0, c + 1.0, 0});
   } else {
     max_depth += kLinearFromDepth;  // the cones start narrow: as deep again below them
@@ -555,7 +555,48 @@ RegionVerdict BandTester::source_region(const SignalData& signal, const std::vec
     open_leaves_.push_back(cone);
     if (open_leaves_.size() > kMaxRegionCones) return RegionVerdict::kTooWide;
   }
+  if (within != nullptr) {
+    region->a = within->a, region->b = within->b;
+  } else {
+    principal_axis(b, count, m, rho_max, &region->a, &region->b);
+  }
   return certify_region(signal, boxes, region);
+}
+
+// The direction along which the open cones' sectors extend most: the principal axis of their
+// corners (in double; any unit vector gives a sound frame).
+void BandTester::principal_axis(const Band<double>* bands, int count, const Member<double>* members, double rho_max,
+                                double* a, double* b) const {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+  int corners = 0;
+  for (const Cone& leaf : open_leaves_) {
+    double box[4], rho[2];
+    if (!kernel::cone_sector<DoubleOps, double>(bands, count, members, leaf.t0, leaf.t1, leaf.rho0,
+                                                std::min(leaf.rho1, rho_max), box, rho)) {
+      continue;
+    }
+    for (const double t : {leaf.t0, leaf.t1}) {
+      double px, py;
+      kernel::square_point(t >= 8 ? t - 8 : t, &px, &py);
+      const double norm = std::hypot(px, py);
+      for (const double r : {rho[0], rho[1]}) {
+        const double x = members[0].cx + r * px / norm, y = members[0].cy + r * py / norm;
+        sx += x, sy += y, sxx += x * x, sxy += x * y, syy += y * y;
+        ++corners;
+      }
+    }
+  }
+  *a = 1, *b = 0;
+  if (corners == 0) return;
+  const double mx = sx / corners, my = sy / corners;
+  const double p = sxx / corners - mx * mx, q = sxy / corners - mx * my, r = syy / corners - my * my;
+  // The larger eigenvalue of [[p, q], [q, r]] and its eigenvector.
+  const double largest = 0.5 * (p + r) + std::hypot(0.5 * (p - r), q);
+  double vx = q, vy = largest - p;
+  if (std::abs(p - largest) < std::abs(r - largest)) vx = largest - r, vy = q;
+  const double length = std::hypot(vx, vy);
+  if (!(length > 0) || !std::isfinite(length)) return;
+  *a = vx / length, *b = vy / length;
 }
 
 bool BandTester::source_along(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double t,

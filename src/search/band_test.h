@@ -40,10 +40,24 @@ struct SignalData {
   std::vector<double> range;          // speed_per_unit * time, double
 };
 
-// A box in the plane: where a signal's source may lie.
+// A box in the plane.
 struct PlaneBox {
   double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0;
 };
+
+// Where a signal's source may lie, in a frame of its own: t = (a, b) and n = (-b, a), exactly
+// orthogonal and of equal length (|t| close to 1), with coordinates alpha = S . t and
+// beta = S . n, so that S = (alpha t + beta n) / |t|^2; `box` bounds (alpha, beta) (x: alpha,
+// y: beta; x_lo NaN: no region). A source the receivers localize poorly lies on a sliver: in a
+// frame along it the region stays as thin as the sliver, where an axis-aligned box is as wide as
+// the sliver is long, and the narrowing's second-order terms grow with the region's widths.
+struct SourceRegion {
+  double a = 1, b = 0;
+  PlaneBox box;
+};
+
+// An axis-aligned box holding the region (interval arithmetic, rounded outwards).
+PlaneBox region_hull(const SourceRegion& region);
 
 enum class RegionVerdict {
   kEmpty,    // certified: no source position explains the signal
@@ -92,9 +106,11 @@ class BandTester {
   // the receiver boxes), each re-bounded in interval arithmetic; the empty cones are re-certified,
   // and one that fails adds its sector instead. `within`, if given, is an enclosure known already
   // (from an enclosing cell, whose feasible sources include this one's): only the directions and
-  // distances from the focus that reach it are searched, which spares re-proving the rest empty.
-  RegionVerdict source_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes, PlaneBox* region,
-                              const PlaneBox* within = nullptr);
+  // distances from the focus that reach it are searched, which spares re-proving the rest empty,
+  // and the region keeps its frame. Otherwise the frame is the principal axis of the open cones'
+  // sectors (any frame is sound; one along the sliver keeps the region thin).
+  RegionVerdict source_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes, SourceRegion* region,
+                              const SourceRegion* within = nullptr);
 
   // A source position along direction `t` (from the focus) for which an emission time fits every
   // receiver within its tolerance (c eps + box radius), if the test finds one. Used to build
@@ -137,8 +153,12 @@ class BandTester {
   std::vector<Cone> open_leaves_;  // source_region: cones that may hold sources
 
   // The interval half of source_region: hulls open_leaves_ and re-certifies empty_leaves_.
+  // source_region's frame: the principal axis of the open cones' sectors.
+  void principal_axis(const kernel::Band<double>* bands, int count, const kernel::Member<double>* members,
+                      double rho_max, double* a, double* b) const;
+  // The region's frame (a, b) is given; its box is written.
   RegionVerdict certify_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes,
-                               PlaneBox* region) const;
+                               SourceRegion* region) const;
 };
 
 // Certified: true only if receiver box `box` has no point within `extent` of the origin.
