@@ -1,6 +1,7 @@
 // The receiver search: the band test against brute force, soundness (the truth is always
 // enclosed), statuses, and determinism across strategies and thread counts.
 #include "search/band_contractor.h"
+#include "search/band_kernel.h"
 #include "search/band_smear.h"
 #include "search/band_test.h"
 #include "search/engine.h"
@@ -54,6 +55,13 @@ SignalData signal_of(const std::vector<double>& times) {
     signal.range.push_back(times[i]);  // speed 1
   }
   return signal;
+}
+
+// The signal of a source at (sx, sy) emitted at time 0 and heard at every box's centre.
+SignalData signal_from(const std::vector<ReceiverBox>& boxes, double sx, double sy) {
+  std::vector<double> times;
+  for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy));
+  return signal_of(times);
 }
 
 // Whether `explains(x, y)` holds at some point of a polar grid (angles x radii) around receiver 1
@@ -335,9 +343,7 @@ TEST(BandTest, MendsAnInheritedSourceThatMissesNarrowly) {
     std::vector<ReceiverBox> boxes = {point_box(0, 0, 0.004)};
     for (int i = 1; i < 4; ++i) boxes.push_back(point_box(unit(engine), unit(engine), 0.004));
     const double sx = unit(engine), sy = unit(engine);
-    std::vector<double> times;
-    for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy));
-    const SignalData signal = signal_of(times);
+    const SignalData signal = signal_from(boxes, sx, sy);
     auto explains = [&](double x, double y) { return explains_in_boxes(boxes, signal, problem.eps, x, y); };
     const double angle = std::numbers::pi * unit(engine);
     double point[2] = {sx + 0.01 * std::cos(angle), sy + 0.01 * std::sin(angle)};
@@ -475,9 +481,7 @@ TEST(BandTest, SourceRegionWithinAKnownEnclosure) {
   for (int k = 0; k < 64; ++k) {
     const double angle = 2 * std::numbers::pi * (k + 0.5) / 64;
     const double sx = 1.7 * std::cos(angle), sy = 1.7 * std::sin(angle);
-    std::vector<double> times;
-    for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy));
-    const SignalData signal = signal_of(times);
+    const SignalData signal = signal_from(boxes, sx, sy);
     search::SourceRegion region;
     if (tester.source_region(signal, boxes, &region) != search::RegionVerdict::kFound) continue;
     ++found;
@@ -517,9 +521,7 @@ TEST(BandTest, SourceRegionFollowsTheSliver) {
   for (int k = 0; k < 8; ++k) {
     const double angle = 2 * std::numbers::pi * (k + 0.3) / 8;
     const double sx = 1.6 * std::cos(angle), sy = 1.6 * std::sin(angle);
-    std::vector<double> times;
-    for (const ReceiverBox& b : boxes) times.push_back(std::hypot(b.cx - sx, b.cy - sy));
-    const SignalData signal = signal_of(times);
+    const SignalData signal = signal_from(boxes, sx, sy);
     search::SourceRegion region;
     const search::RegionVerdict verdict = tester.source_region(signal, boxes, &region);
     ASSERT_NE(verdict, search::RegionVerdict::kEmpty) << "k " << k;
@@ -531,7 +533,8 @@ TEST(BandTest, SourceRegionFollowsTheSliver) {
     const search::PlaneBox hull = search::region_hull(region);
     for (const double alpha : {region.box.x_lo, region.box.x_hi}) {
       for (const double beta : {region.box.y_lo, region.box.y_hi}) {
-        const double x = alpha * region.a - beta * region.b, y = alpha * region.b + beta * region.a;
+        const double length2 = region.a * region.a + region.b * region.b;
+        const double x = (alpha * region.a - beta * region.b) / length2, y = (alpha * region.b + beta * region.a) / length2;
         EXPECT_TRUE(hull.x_lo <= x && x <= hull.x_hi && hull.y_lo <= y && y <= hull.y_hi) << "k " << k;
       }
     }
@@ -549,6 +552,54 @@ TEST(BandTest, SourceRegionFollowsTheSliver) {
   }
   EXPECT_GE(found, 6);
   EXPECT_EQ(slivers, found);
+}
+
+// A sector's range along a direction (how a source region's box is bounded in its frame) holds
+// every sampled point of the sector and is no wider than the samples' range by more than their
+// spacing: for the eight initial cones, pieces of them, the one ending at t = 8, and directions
+// at, near and between the cones' ends, where the arc's extreme lies inside the cone.
+TEST(BandTest, SectorRangeAlongADirection) {
+  std::mt19937 engine(41);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int inside = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int side = trial % 8;
+    double t0 = side, t1 = side + 1.0;
+    if (trial >= 8) t0 = side + 0.7 * unit(engine), t1 = t0 + (side + 1 - t0) * (0.05 + 0.95 * unit(engine));
+    double p0x, p0y, p1x, p1y, pmx, pmy;
+    search::kernel::square_point(t0, &p0x, &p0y);
+    search::kernel::square_point(t1 >= 8 ? t1 - 8 : t1, &p1x, &p1y);
+    search::kernel::square_point(0.5 * (t0 + t1), &pmx, &pmy);
+    const double cx = 2 * unit(engine) - 1, cy = 2 * unit(engine) - 1;
+    const double rho_lo = 0.5 * unit(engine), rho_hi = rho_lo + 2 * unit(engine);
+    const double turn = 2 * std::numbers::pi * unit(engine);
+    const std::vector<std::pair<double, double>> directions = {
+        {std::cos(turn), std::sin(turn)}, {p0x, p0y}, {p1x, p1y}, {pmx, pmy}, {-pmx, -pmy},
+        {p0x + 1e-9 * p1x, p0y + 1e-9 * p1y}, {1.3 * pmx - 0.2 * pmy, 0.2 * pmx + 1.3 * pmy}};
+    for (const auto& [wx, wy] : directions) {
+      double lo, hi;
+      search::sector_range(cx, cy, t0, t1, rho_lo, rho_hi, wx, wy, &lo, &hi);
+      double least = 1e300, most = -1e300;
+      for (int a = 0; a <= 2000; ++a) {
+        const double t = t0 + (t1 - t0) * a / 2000;
+        double ex, ey;
+        search::kernel::square_point(t >= 8 ? t - 8 : t, &ex, &ey);
+        const double norm = std::hypot(ex, ey);
+        for (const double rho : {rho_lo, rho_hi}) {
+          const double value = (cx + rho * ex / norm) * wx + (cy + rho * ey / norm) * wy;
+          least = std::min(least, value), most = std::max(most, value);
+        }
+      }
+      // The samples are rounded doubles; the range encloses the exact values.
+      const double rounding = 1e-13;
+      EXPECT_LE(lo, least + rounding) << "trial " << trial;
+      EXPECT_GE(hi, most - rounding) << "trial " << trial;
+      const double spacing = 1e-6 * rho_hi * std::hypot(wx, wy);  // (pi / 8000)^2 / 2 and rounding
+      EXPECT_LE(hi - lo, most - least + spacing) << "trial " << trial;
+      inside += lo <= least + rounding && most - rounding <= hi;
+    }
+  }
+  EXPECT_EQ(inside, 400 * 7);
 }
 
 // A receiver box is pruned for lying beyond the extent only when certainly beyond: a box whose
@@ -682,6 +733,7 @@ struct NarrowingCase {
   BandProblem problem;
   std::vector<SignalData> signals;
   Eigen::VectorXd truth;
+  Eigen::MatrixXd sources;  // the true sources in the gauge frame (2 x m)
 };
 
 // The unit-disc setup with times jittered uniformly within +-5e-4.
@@ -709,11 +761,15 @@ NarrowingCase narrowing_case(std::uint64_t seed, double noise, int receivers = 4
     c.signals.push_back(signal_of(times));
   }
   c.truth = truth_coordinates(s.truth);
+  c.sources = to_gauge_frame(s.truth).sources;
   return c;
 }
 
 // Narrows the cell: source regions by the cones, then interval Newton steps while they gain.
-search::Narrowing narrow(const NarrowingCase& c, std::vector<double>* lo, std::vector<double>* hi) {
+// With `holds_truth` (the cell holds the true receivers), every region must hold its true source
+// after each step.
+search::Narrowing narrow(const NarrowingCase& c, std::vector<double>* lo, std::vector<double>* hi,
+                         bool holds_truth = false) {
   BandTester tester(c.problem);
   std::vector<search::SourceRegion> regions(c.signals.size());
   const int n = static_cast<int>(lo->size() + 3) / 2;
@@ -723,10 +779,20 @@ search::Narrowing narrow(const NarrowingCase& c, std::vector<double>* lo, std::v
     if (verdict == search::RegionVerdict::kEmpty) return search::Narrowing::kEmpty;
     if (verdict == search::RegionVerdict::kTooWide) regions[j].box.x_lo = std::nan("");
   }
+  auto check_sources = [&](int round) {
+    if (!holds_truth) return;
+    for (std::size_t j = 0; j < regions.size(); ++j) {
+      const auto col = static_cast<Eigen::Index>(j);
+      if (std::isnan(regions[j].box.x_lo)) continue;
+      EXPECT_TRUE(region_holds(regions[j], c.sources(0, col), c.sources(1, col))) << "signal " << j << " round " << round;
+    }
+  };
+  check_sources(-1);
   search::Narrowing outcome = search::Narrowing::kSame;
   for (int round = 0; round < 8; ++round) {
     const search::Narrowing step = search::narrow_cell(c.problem, c.signals, n, lo, hi, &regions);
     if (step == search::Narrowing::kEmpty) return step;
+    check_sources(round);
     if (step == search::Narrowing::kSame) break;
     outcome = step;
   }
@@ -750,16 +816,17 @@ TEST(Narrowing, KeepsTheTruthAndShrinksCellsAroundIt) {
             const double centre = c.truth(static_cast<Eigen::Index>(k)) + 0.9 * radius * unit(random);
             lo[k] = centre - radius, hi[k] = centre + radius;
           }
-          const search::Narrowing outcome = narrow(c, &lo, &hi);
+          const search::Narrowing outcome = narrow(c, &lo, &hi, /*holds_truth=*/true);
           ASSERT_NE(outcome, search::Narrowing::kEmpty) << "seed " << seed << " radius " << radius;
           for (std::size_t k = 0; k < 5; ++k) {
             EXPECT_LE(lo[k], c.truth(static_cast<Eigen::Index>(k))) << "seed " << seed << " radius " << radius;
             EXPECT_GE(hi[k], c.truth(static_cast<Eigen::Index>(k))) << "seed " << seed << " radius " << radius;
           }
           // Newton's basin depends on the conditioning: seed 20002 has three receivers close to one
-          // line, so it converges only from smaller cells. From radius 3e-3 the others converge
-          // only with the source regions in frames along their slivers (with axis-aligned regions
-          // none of the three did, the second-order terms of the regions' long sides too wide).
+          // line, so it converges only from smaller cells (radius 1e-3). From radius 3e-3 the
+          // others converge only with
+          // the source regions in frames along their slivers (with axis-aligned regions none of
+          // the three did, the second-order terms of the regions' long sides too wide).
           if (noise == 0 && (radius <= 1e-3 || (radius <= 3e-3 && seed != 20002))) {
             for (std::size_t k = 0; k < 5; ++k) EXPECT_LT(hi[k] - lo[k], 1e-6) << "seed " << seed << " radius " << radius;
           }
@@ -797,7 +864,7 @@ TEST(Narrowing, KeepsTheTruthWithManyReceivers) {
             const double centre = c.truth(static_cast<Eigen::Index>(k)) + 0.9 * radius * unit(random);
             lo[k] = centre - radius, hi[k] = centre + radius;
           }
-          ASSERT_NE(narrow(c, &lo, &hi), search::Narrowing::kEmpty) << "n " << n << " radius " << radius;
+          ASSERT_NE(narrow(c, &lo, &hi, /*holds_truth=*/true), search::Narrowing::kEmpty) << "n " << n << " radius " << radius;
           double widest = 0;
           for (std::size_t k = 0; k < d; ++k) {
             EXPECT_LE(lo[k], c.truth(static_cast<Eigen::Index>(k))) << "n " << n << " radius " << radius;

@@ -129,10 +129,14 @@ PlaneBox region_hull(const SourceRegion& region) {
 namespace {
 
 // The range of S . w over a cone's sector {C + rho e : e a unit direction of the cone [t0, t1],
-// rho in [rho_lo, rho_hi]}. Over the cone (at most 45 degrees) e . w is least and greatest at its
-// ends, unless w points into it (then it reaches |w|) or -w does (-|w|).
+// rho in [rho_lo, rho_hi]}. Over the cone (less than half a turn) e . w is least and greatest at
+// its ends, unless w points into it (then it reaches |w|) or -w does (-|w|).
 Interval sector_projection(const Interval& cx, const Interval& cy, double t0, double t1, double rho_lo, double rho_hi,
                            double wx, double wy) {
+  const double length = upward_sqrt(Interval(wx) * wx + Interval(wy) * wy).sup();
+  // The search's cones never cross a corner of the square (at most 45 degrees); a wider one gets
+  // the whole circle's range rather than the ends' test below, which needs less than a half turn.
+  if (!(t1 - t0 <= 2)) return cx * wx + cy * wy + Interval(rho_lo, rho_hi) * Interval(-length, length);
   double p0x, p0y, p1x, p1y;
   kernel::square_point(t0, &p0x, &p0y);
   kernel::square_point(t1 >= 8 ? t1 - 8 : t1, &p1x, &p1y);
@@ -143,13 +147,19 @@ Interval sector_projection(const Interval& cx, const Interval& cy, double t0, do
   double lo = std::min(end0.inf(), end1.inf()), hi = std::max(end0.sup(), end1.sup());
   // w points into the cone when it lies counter-clockwise of p0 and clockwise of p1.
   const Interval after0 = Interval(p0x) * wy - Interval(p0y) * wx, before1 = Interval(wx) * p1y - Interval(wy) * p1x;
-  const double length = upward_sqrt(Interval(wx) * wx + Interval(wy) * wy).sup();
   if (after0.sup() >= 0 && before1.sup() >= 0) hi = std::max(hi, length);
   if (after0.inf() <= 0 && before1.inf() <= 0) lo = std::min(lo, -length);
   return cx * wx + cy * wy + Interval(rho_lo, rho_hi) * Interval(lo, hi);
 }
 
 }  // namespace
+
+void sector_range(double cx, double cy, double t0, double t1, double rho_lo, double rho_hi, double wx, double wy,
+                  double* lo, double* hi) {
+  CGAL::Protect_FPU_rounding<true> protect;
+  const Interval range = sector_projection(Interval(cx), Interval(cy), t0, t1, rho_lo, rho_hi, wx, wy);
+  *lo = range.inf(), *hi = range.sup();
+}
 
 RegionVerdict BandTester::certify_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes,
                                          SourceRegion* region) const {

@@ -4,16 +4,18 @@
 // alone would leave the cluster of boxes around it that no per-box test can discard.
 //
 // Each signal j needs an enclosure of its source, a SourceRegion from BandTester::source_region or
-// from an earlier step on an enclosing cell. With it, the emission w_j lies in the intersection
-// of d_ij +- c eps - |M_i - S_j| over the boxes, and the mean value theorem over the cell gives
-//     e(z) in e(z0) + [J](z - z0)   for every z = (M, S_j, w_j) in the boxes, z0 their centre.
-// A left null vector v of the centre's Jacobian in (S_j, w_j) leaves one linear condition on the
-// receivers per vector: v.[J_M] (M - M0) in v.([-c eps, c eps] - e(z0)) - v.[J_Sw] (Sw - Sw0),
+// from an earlier step on an enclosing cell; S_j is taken in the region's frame, as the
+// coordinates (alpha_j, beta_j) along and across it (band_test.h), written s_j below. With it, the
+// emission w_j lies in the intersection of d_ij +- c eps - |M_i - S_j| over the boxes, and the
+// mean value theorem over the cell gives
+//     e(z) in e(z0) + [J](z - z0)   for every z = (M, s_j, w_j) in the boxes, z0 their centre.
+// A left null vector v of the centre's Jacobian in (s_j, w_j) leaves one linear condition on the
+// receivers per vector: v.[J_M] (M - M0) in v.([-c eps, c eps] - e(z0)) - v.[J_sw] (sw - sw0),
 // where the last term is second order. Stacked over signals, preconditioned by the centre
 // matrix's pseudo-inverse and solved by Gauss-Seidel, they narrow the cell, and checked together
 // (a Farkas certificate: weighted sums of the rows that no point of the cell satisfies), they
 // empty cells where the signals contradict each other though each alone is explainable. The same
-// form in (S_j, w_j) then narrows each source, also by the dual rows that see where a signal's
+// form in (s_j, w_j) then narrows each source, also by the dual rows that see where a signal's
 // slabs cut each other to a sliver. All of it is interval arithmetic under protected rounding, so
 // a narrowed (or emptied) cell is a certified statement; preconditioners and weights are any doubles.
 #pragma once

@@ -564,7 +564,7 @@ RegionVerdict BandTester::source_region(const SignalData& signal, const std::vec
 }
 
 // The direction along which the open cones' sectors extend most: the principal axis of their
-// corners (in double; any unit vector gives a sound frame).
+// corners (in double; any non-zero vector gives a sound frame).
 void BandTester::principal_axis(const Band<double>* bands, int count, const Member<double>* members, double rho_max,
                                 double* a, double* b) const {
   double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;

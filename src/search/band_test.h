@@ -59,6 +59,12 @@ struct SourceRegion {
 // An axis-aligned box holding the region (interval arithmetic, rounded outwards).
 PlaneBox region_hull(const SourceRegion& region);
 
+// [*lo, *hi] holds S . (wx, wy) for every S = (cx, cy) + rho e with e a unit direction of the cone
+// [t0, t1] (band_kernel.h) and rho in [rho_lo, rho_hi] (interval arithmetic, rounded outwards):
+// how a source region's box is bounded along its frame, cone by cone.
+void sector_range(double cx, double cy, double t0, double t1, double rho_lo, double rho_hi, double wx, double wy,
+                  double* lo, double* hi);
+
 enum class RegionVerdict {
   kEmpty,    // certified: no source position explains the signal
   kFound,    // the region encloses every source position that does
