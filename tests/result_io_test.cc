@@ -33,6 +33,7 @@ Result example_result() {
     solution.box = Box{Eigen::VectorXd::Constant(5, -0.1), Eigen::VectorXd::Constant(5, 0.1)};
     result.solutions.push_back(solution);
   }
+  result.eps_auto = EpsBracket{2.5e-4, 2.6e-4, false, 7};
   result.stats = {12345, 0.25, 2};
   return result;
 }
@@ -59,6 +60,14 @@ TEST(ResultJson, RoundTripsEveryField) {
   EXPECT_TRUE(std::isnan(b.solutions[1].max_residual));  // written as null
   EXPECT_EQ(b.stats.nodes, 12345);
   EXPECT_EQ(b.stats.threads, 2);
+  ASSERT_TRUE(b.eps_auto.has_value());
+  EXPECT_EQ(b.eps_auto->eps_lo, 2.5e-4);
+  EXPECT_EQ(b.eps_auto->eps_hi, 2.6e-4);
+  EXPECT_FALSE(b.eps_auto->closed);
+  EXPECT_EQ(b.eps_auto->searches, 7);
+  Result plain = a;
+  plain.eps_auto.reset();
+  EXPECT_FALSE(parse_result_json(format_result_json(plain)).eps_auto.has_value());
 }
 
 TEST(ResultJson, TruthReadsAsOneSolution) {
@@ -81,6 +90,9 @@ TEST(ResultJson, MismatchAndMalformedAreInputErrors) {
                                 "/receivers/0", "2 coordinates");
   EXPECT_INPUT_ERROR_AT_POINTER(parse_result_json(R"({"format": "tdoa-instance"})"), "/format", "format must be");
   EXPECT_INPUT_ERROR_AT(parse_result_json("{\"format\": "), 1, 12, "invalid JSON");
+  std::string bracket = format_result_json(example_result());
+  bracket.replace(bracket.find("\"closed\": false"), 15, "\"closed\": 0");
+  EXPECT_INPUT_ERROR_AT_POINTER(parse_result_json(bracket), "/eps_auto/closed", "true or false");
 }
 
 TEST(AtomicWrite, ReplacesWholeAndLeavesNoTemporary) {

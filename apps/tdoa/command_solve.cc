@@ -231,7 +231,9 @@ Run add_solve_command(CLI::App& app) {
     }
     print_summary(instance, result);
     if (!a->out.empty()) {
-      write_result(result.to_result(instance), a->out);
+      Result written = result.to_result(instance);
+      if (auto_eps) written.eps_auto = EpsBracket{fit.eps_lo, fit.eps_hi, fit.closed, fit.searches};
+      write_result(written, a->out);
       std::cout << "wrote " << a->out << "\n";
     }
     // A bracket wider than asked for is what a limit left: proven, but not the optimum.

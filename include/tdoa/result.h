@@ -53,6 +53,14 @@ struct Stats {
   int threads = 1;
 };
 
+// `tdoa solve --eps auto`: the certified bracket of the smallest eps that explains the data.
+struct EpsBracket {
+  double eps_lo = 0;    // a search proved INFEASIBLE at this eps (0: none did)
+  double eps_hi = 0;    // a configuration verified with this max residual (0: none)
+  bool closed = false;  // eps_hi - eps_lo within the relative gap asked for
+  int searches = 0;
+};
+
 struct Result {
   std::string method;                 // "search", "simulate", a solver's name, ...
   std::string status;                 // see namespace status
@@ -67,6 +75,8 @@ struct Result {
   std::vector<Solution> solutions;    // best first
   std::vector<Box> open;              // INCOMPLETE searches: the cells not yet decided
   std::vector<std::string> box_variables;  // searches: the coordinates of every box, in order
+  std::optional<EpsBracket> eps_auto;  // --eps auto: the bracket; `eps` is then the eps of the
+                                       // search whose representative gave eps_hi
   Stats stats;
 };
 

@@ -101,6 +101,10 @@ std::string format_result_json(const Result& result) {
     out["extent_receiver"] = result.extent_receiver;
   }
   if (result.diameter) out["diameter"] = *result.diameter;
+  if (result.eps_auto) {
+    out["eps_auto"] = {{"eps_lo", result.eps_auto->eps_lo}, {"eps_hi", result.eps_auto->eps_hi},
+                       {"closed", result.eps_auto->closed}, {"searches", result.eps_auto->searches}};
+  }
   io::Json solutions = io::Json::array();
   for (const Solution& solution : result.solutions) {
     io::Json s;
@@ -166,6 +170,17 @@ Result parse_result_json(std::string_view text, const std::string& file) {
   if (root.has("extent")) result.extent = root.number("extent");
   if (root.has("extent_receiver")) result.extent_receiver = static_cast<int>(root.integer("extent_receiver", 1, 1 << 20));
   if (root.has("diameter")) result.diameter = root.number("diameter");
+  if (root.has("eps_auto")) {
+    const io::JsonObjectReader bracket(root.get("eps_auto"), file, root.child_pointer("eps_auto"));
+    EpsBracket read;
+    read.eps_lo = bracket.number("eps_lo");
+    read.eps_hi = bracket.number("eps_hi");
+    const io::Json& closed = bracket.get("closed");
+    if (!closed.is_boolean()) throw InputError(bracket.where("closed"), "expected true or false");
+    read.closed = closed.get<bool>();
+    read.searches = static_cast<int>(bracket.integer("searches", 0, 1 << 20));
+    result.eps_auto = read;
+  }
 
   const io::Json& solutions = root.get("solutions");
   if (!solutions.is_array()) throw InputError(root.where("solutions"), "expected an array of solutions");

@@ -143,6 +143,18 @@ expect 0 '"note": "best so far' -- cat "$work/partial.json"
 # eps auto on exact data: verified at rounding level, and nothing below it can be proven: exit 5.
 expect 5 "^eps auto: NOT bracketed: at eps [0-9.e-]* the search neither excluded nor verified" -- \
   "$tdoa" solve "$data/unit-disc.csv" --eps auto --width 1e-3 -q
+# eps auto on jittered data writes its bracket with the result (exit 0 if closed, 5 if a limit
+# left it wider; either way eps_lo < eps_hi, both proven).
+expect 0 "wrote" -- "$tdoa" simulate -m 8 --seed 8001 --uniform-noise 5e-4 -o "$work/jitter8"
+"$tdoa" solve "$work/jitter8.csv" --eps auto --max-seconds 20 -q -o "$work/auto.json" >/dev/null 2>&1
+status=$?
+if { [ "$status" -eq 0 ] || [ "$status" -eq 5 ]; } &&
+   python3 -c 'import json, sys; b = json.load(open(sys.argv[1]))["eps_auto"]; sys.exit(not (0 < b["eps_lo"] < b["eps_hi"] and b["searches"] > 2))' "$work/auto.json"; then
+  passed=$((passed + 1))
+else
+  echo "FAIL: eps auto -o: exit $status, or no bracket in $work/auto.json"
+  failed=$((failed + 1))
+fi
 expect 0 "wrote" -- "$tdoa" simulate -m 12 --seed 5 -o "$work/twelve"
 awk -F, 'BEGIN { OFS = "," } $1 == "s4" { $3 = $3 + 0.5 } { print }' "$work/twelve.csv" >"$work/broken.csv"
 expect 4 "^INFEASIBLE: proven" -- "$tdoa" solve "$work/broken.csv" --eps 1e-3 --width 1e-2 -q -o "$work/none.json"
