@@ -568,7 +568,7 @@ TEST(BandTest, SectorRangeAlongADirection) {
     if (trial >= 8) t0 = side + 0.7 * unit(engine), t1 = t0 + (side + 1 - t0) * (0.05 + 0.95 * unit(engine));
     double p0x, p0y, p1x, p1y, pmx, pmy;
     search::kernel::square_point(t0, &p0x, &p0y);
-    search::kernel::square_point(t1 >= 8 ? t1 - 8 : t1, &p1x, &p1y);
+    search::kernel::square_point(t1, &p1x, &p1y);
     search::kernel::square_point(0.5 * (t0 + t1), &pmx, &pmy);
     const double cx = 2 * unit(engine) - 1, cy = 2 * unit(engine) - 1;
     const double rho_lo = 0.5 * unit(engine), rho_hi = rho_lo + 2 * unit(engine);
@@ -583,7 +583,7 @@ TEST(BandTest, SectorRangeAlongADirection) {
       for (int a = 0; a <= 2000; ++a) {
         const double t = t0 + (t1 - t0) * a / 2000;
         double ex, ey;
-        search::kernel::square_point(t >= 8 ? t - 8 : t, &ex, &ey);
+        search::kernel::square_point(t, &ex, &ey);
         const double norm = std::hypot(ex, ey);
         for (const double rho : {rho_lo, rho_hi}) {
           const double value = (cx + rho * ex / norm) * wx + (cy + rho * ey / norm) * wy;

@@ -139,7 +139,7 @@ Interval sector_projection(const Interval& cx, const Interval& cy, double t0, do
   if (!(t1 - t0 <= 2)) return cx * wx + cy * wy + Interval(rho_lo, rho_hi) * Interval(-length, length);
   double p0x, p0y, p1x, p1y;
   kernel::square_point(t0, &p0x, &p0y);
-  kernel::square_point(t1 >= 8 ? t1 - 8 : t1, &p1x, &p1y);
+  kernel::square_point(t1, &p1x, &p1y);
   Interval n0, n1;
   upward_sqrt2(Interval(p0x) * p0x + Interval(p0y) * p0y, Interval(p1x) * p1x + Interval(p1y) * p1y, &n0, &n1);
   const Interval end0 = (Interval(p0x) * wx + Interval(p0y) * wy) / n0;

@@ -22,8 +22,9 @@
 
 namespace tdoa::search::kernel {
 
-// Directions are points p(t) on the boundary of the square [-1, 1]^2, t in [0, 8): side s = t/2
-// is traversed counter-clockwise. A cone [t0, t1] never crosses a corner of the square.
+// Directions are points p(t) on the boundary of the square [-1, 1]^2, t in [0, 8]: side s = t/2
+// is traversed counter-clockwise, and t = 8, where the last cone ends, is the point of t = 0. A
+// cone [t0, t1] never crosses a corner of the square.
 inline void square_point(double t, double* x, double* y) {
   const int side = static_cast<int>(t / 2);
   const double u = t - 2 * side;  // exact for the dyadic t the search produces
@@ -233,8 +234,7 @@ bool cone_sector(const Bands& bands, int count, const Members& members, double t
                  double rho_max, double* box, double* rho_range = nullptr) {
   double p0x, p0y, p1x, p1y;
   square_point(t0, &p0x, &p0y);
-  square_point(t1 == 8 ? 0 : t1, &p1x, &p1y);
-  if (t1 == 8) p1x = 1, p1y = -1;  // the end of side 3 is the start of side 0
+  square_point(t1, &p1x, &p1y);
   NT n0, n1;
   Ops::sqrt2(NT(p0x) * p0x + NT(p0y) * p0y, NT(p1x) * p1x + NT(p1y) * p1y, &n0, &n1);
   const NT e0x = NT(p0x) / n0, e0y = NT(p0y) / n0, e1x = NT(p1x) / n1, e1y = NT(p1y) / n1;

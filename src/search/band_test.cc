@@ -577,7 +577,7 @@ void BandTester::principal_axis(const Band<double>* bands, int count, const Memb
     }
     for (const double t : {leaf.t0, leaf.t1}) {
       double px, py;
-      kernel::square_point(t >= 8 ? t - 8 : t, &px, &py);
+      kernel::square_point(t, &px, &py);
       const double norm = std::hypot(px, py);
       for (const double r : {rho[0], rho[1]}) {
         const double x = members[0].cx + r * px / norm, y = members[0].cy + r * py / norm;

@@ -158,11 +158,11 @@ class BandTester {
   std::vector<EmptyCone> empty_leaves_;
   std::vector<Cone> open_leaves_;  // source_region: cones that may hold sources
 
-  // The interval half of source_region: hulls open_leaves_ and re-certifies empty_leaves_.
   // source_region's frame: the principal axis of the open cones' sectors.
   void principal_axis(const kernel::Band<double>* bands, int count, const kernel::Member<double>* members,
                       double rho_max, double* a, double* b) const;
-  // The region's frame (a, b) is given; its box is written.
+  // The interval half of source_region: bounds open_leaves_ in the region's frame (a, b), which is
+  // given, writes its box, and re-certifies empty_leaves_.
   RegionVerdict certify_region(const SignalData& signal, const std::vector<ReceiverBox>& boxes,
                                SourceRegion* region) const;
 };
