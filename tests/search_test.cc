@@ -1015,15 +1015,17 @@ Simulation protocol_instance(int m, int run) {
   return simulate(options);
 }
 
-// At width 1e-3 this instance, in its own receiver order, leaves four clusters beside the solution
-// that no box of that width excludes and whose representatives fail; searched again at finer
-// widths they vanish.
+// At width 1e-3 this instance, in its own receiver order and with narrowing that backs off, leaves
+// four clusters beside the solution that no box of that width excludes and whose representatives
+// fail; searched again at finer widths they vanish. (Narrowing persistently, as kAuto does on
+// these data, the search leaves none.)
 TEST(ReceiverSearch, UnverifiedClustersAreSearchedAgainAndExcluded) {
   const Simulation s = protocol_instance(5, 4);
   SearchOptions search = exact_search(1e-3);
   search.keep_boxes = true;
   search.reorder = false;
   search.resolve = false;
+  search.narrowing = NarrowingPersistence::kBackingOff;
   const SearchResult coarse = search_receivers(s.instance, search);
   ASSERT_EQ(coarse.status, SearchStatus::kAmbiguous) << coarse.brief_report();
   int unverified = 0;
@@ -1048,21 +1050,119 @@ TEST(ReceiverSearch, UnverifiedClustersAreSearchedAgainAndExcluded) {
   EXPECT_EQ(paper.message.find("searched again"), std::string::npos) << paper.message;
 }
 
-// Two distinct verified solutions are a real ambiguity: searching again leaves both.
+// Distinct verified solutions are a real ambiguity: searching again leaves them all. This exactly
+// determined instance has three; narrowing persistently (kAuto's choice here) separates them, and
+// backing off leaves two clusters, one of which holds two of them.
 TEST(ReceiverSearch, VerifiedClustersAreKeptWhenSearchingAgain) {
   const Simulation s = protocol_instance(5, 1);
   SearchOptions search = exact_search(1e-3);
   search.keep_boxes = true;
   const SearchResult r = search_receivers(s.instance, search);
   ASSERT_EQ(r.status, SearchStatus::kAmbiguous) << r.brief_report();
-  ASSERT_EQ(r.clusters.size(), 2u) << r.brief_report();
-  // Five unverified clusters beside them were searched again and excluded; the two stayed.
+  ASSERT_TRUE(r.narrowed_persistently) << r.brief_report();
+  ASSERT_EQ(r.clusters.size(), 3u) << r.brief_report();
+  // Unverified clusters beside them were searched again and excluded; the three stayed.
   EXPECT_NE(r.message.find("searched again"), std::string::npos) << r.message;
   for (const SearchCluster& cluster : r.clusters) {
     EXPECT_TRUE(cluster.representative.verified);
     EXPECT_TRUE(verify_configuration(s.instance, cluster.representative.configuration, r.eps).pass);
   }
   EXPECT_TRUE(encloses(r, truth_coordinates(s.instance, r, s.truth)));
+
+  search.narrowing = NarrowingPersistence::kBackingOff;
+  const SearchResult backing_off = search_receivers(s.instance, search);
+  ASSERT_EQ(backing_off.status, SearchStatus::kAmbiguous) << backing_off.brief_report();
+  EXPECT_EQ(backing_off.clusters.size(), 2u) << backing_off.brief_report();
+  for (const SearchCluster& cluster : r.clusters) {  // each solution is in its paving too
+    EXPECT_TRUE(encloses(backing_off, truth_coordinates(s.instance, backing_off, cluster.representative.configuration)));
+  }
+}
+
+// NarrowingPersistence::kAuto persists on nearly exact data that barely determine the receivers
+// and backs off otherwise; asked for, either is what the search does.
+TEST(Narrowing, AutoPersistsOnNearlyExactDataThatBarelyDetermineTheReceivers) {
+  SimulationOptions five_by_four;  // n = 5, m = 4: one entry more than unknowns
+  five_by_four.receivers = 5;
+  five_by_four.signals = 4;
+  five_by_four.seed = 2;
+  struct Case {
+    Simulation s;
+    double eps;
+    bool persists;
+    int freedom;
+  };
+  const Case cases[] = {
+      {protocol_instance(5, 3), 1e-9, true, 0},   // n = 4, m = 5: exactly determined
+      {protocol_instance(5, 3), 1e-4, false, 0},  // c eps a tenth of the width: noisy enough
+      {jittered_unit_disc(5, 5003), 1e-3, false, 0},
+      {protocol_instance(6, 3), 1e-9, true, -1},
+      {protocol_instance(7, 3), 1e-9, false, -2},
+      {protocol_instance(20, 3), 1e-9, false, -15},
+      {simulate(five_by_four), 1e-9, true, -1},
+  };
+  for (const Case& c : cases) {
+    SearchOptions search;
+    search.eps = c.eps;
+    search.width = 1e-3;
+    search.threads = 1;
+    search.max_nodes = 3000;
+    const SearchResult chosen = search_receivers(c.s.instance, search);
+    EXPECT_EQ(chosen.degrees_of_freedom, c.freedom);
+    EXPECT_EQ(chosen.narrowed_persistently, c.persists) << chosen.brief_report();
+    EXPECT_EQ(chosen.narrowing_reason.empty(), !c.persists) << chosen.narrowing_reason;
+    EXPECT_EQ(chosen.brief_report().find("narrowing every small cell") != std::string::npos, c.persists);
+    // The same search as asking for that persistence (one thread: the same nodes, to the limit).
+    search.narrowing = c.persists ? NarrowingPersistence::kPersistent : NarrowingPersistence::kBackingOff;
+    const SearchResult asked = search_receivers(c.s.instance, search);
+    EXPECT_EQ(asked.narrowed_persistently, c.persists);
+    EXPECT_TRUE(asked.narrowing_reason.empty());
+    EXPECT_EQ(asked.nodes, chosen.nodes);
+    EXPECT_EQ(asked.open.size(), chosen.open.size());
+    // Asked for the other, it persists or not as told.
+    search.narrowing = c.persists ? NarrowingPersistence::kBackingOff : NarrowingPersistence::kPersistent;
+    EXPECT_EQ(search_receivers(c.s.instance, search).narrowed_persistently, !c.persists);
+  }
+  // Only the default strategy with narrowing narrows at all.
+  SearchOptions search = exact_search(1e-3);
+  search.max_nodes = 3000;
+  search.narrow = false;
+  EXPECT_FALSE(search_receivers(protocol_instance(5, 3).instance, search).narrowed_persistently);
+  search.narrow = true;
+  search.strategy = SearchStrategy::kPaper;
+  EXPECT_FALSE(search_receivers(protocol_instance(5, 3).instance, search).narrowed_persistently);
+}
+
+// On exactly determined data, narrowing persistently tells solutions apart that backing off
+// leaves in one cluster (which would read UNIQUE): this instance has four, each verified.
+TEST(Narrowing, PersistingSeparatesTheSolutionsOfExactlyDeterminedData) {
+  const Simulation s = protocol_instance(5, 3);
+  SearchOptions search = exact_search(2e-3);
+  search.extent.reset();  // the setup's diameter, and the receiver order it allows
+  search.threads = 1;
+  search.keep_boxes = true;
+  const SearchResult persisting = search_receivers(s.instance, search);
+  ASSERT_TRUE(persisting.narrowed_persistently);
+  ASSERT_EQ(persisting.status, SearchStatus::kAmbiguous) << persisting.brief_report();
+  ASSERT_EQ(persisting.clusters.size(), 4u) << persisting.brief_report();
+  for (const SearchCluster& cluster : persisting.clusters) {
+    EXPECT_TRUE(verify_configuration(s.instance, cluster.representative.configuration, persisting.eps).pass);
+  }
+  // Four different configurations: their receivers differ by far more than the width.
+  for (std::size_t a = 0; a < persisting.clusters.size(); ++a) {
+    for (std::size_t b = a + 1; b < persisting.clusters.size(); ++b) {
+      const Configuration& p = persisting.clusters[a].representative.configuration;
+      const Configuration& q = persisting.clusters[b].representative.configuration;
+      EXPECT_GT((p.receivers - q.receivers).cwiseAbs().maxCoeff(), 0.02);
+    }
+  }
+  EXPECT_TRUE(encloses(persisting, truth_coordinates(s.instance, persisting, s.truth)));
+
+  search.narrowing = NarrowingPersistence::kBackingOff;
+  const SearchResult backing_off = search_receivers(s.instance, search);
+  ASSERT_EQ(backing_off.status, SearchStatus::kUnique) << backing_off.brief_report();
+  for (const SearchCluster& cluster : persisting.clusters) {
+    EXPECT_TRUE(encloses(backing_off, truth_coordinates(s.instance, backing_off, cluster.representative.configuration)));
+  }
 }
 
 TEST(ReceiverSearch, IllConditionedReceiversStillEnclosed) {
@@ -1487,7 +1587,7 @@ SearchOptions probe_below(double eps_hi, double share) {
   search.width = 0.25 * (eps_hi - *search.eps);
   search.threads = 1;
   search.max_nodes = 40000;
-  search.narrow_persistently = true;
+  search.narrowing = NarrowingPersistence::kPersistent;
   return search;
 }
 
@@ -1499,7 +1599,7 @@ TEST(BestFit, PersistentNarrowingProvesJustBelowTheOptimum) {
   SearchOptions search = probe_below(eps_hi, 0.99);
   const SearchResult persistent = search_receivers(s.instance, search);
   EXPECT_EQ(persistent.status, SearchStatus::kInfeasible) << persistent.brief_report();
-  search.narrow_persistently = false;
+  search.narrowing = NarrowingPersistence::kBackingOff;
   const SearchResult backing_off = search_receivers(s.instance, search);
   EXPECT_EQ(backing_off.status, SearchStatus::kIncomplete) << backing_off.brief_report();
 }

@@ -33,6 +33,7 @@ struct SolveArguments {
   std::string strategy = "default";
   bool no_narrow = false;
   bool narrow_persistently = false;
+  std::string narrowing = "auto";
   bool no_smear = false;
   bool no_resolve = false;
   bool keep_order = false;
@@ -135,9 +136,15 @@ Run add_solve_command(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "receivers", "senders"}))->capture_default_str();
   command->add_flag("--no-narrow", a->no_narrow,
                    "Default strategy: bisection only, without narrowing cells by interval Newton steps");
-  command->add_flag("--narrow-persistently", a->narrow_persistently,
-                   "Default strategy: narrow every small cell, also below one where a round gained nothing "
-                   "(as --eps auto does below the best fit, to prove an eps infeasible)");
+  CLI::Option* narrowing =
+      command->add_option("--narrowing", a->narrowing,
+                          "Default strategy: auto (persistent on nearly exact data that barely determine the "
+                          "receivers, said in the output), persistent (narrow every small cell, as --eps auto "
+                          "does below the best fit) or backing-off (only while it gains)")
+          ->check(CLI::IsMember({"auto", "persistent", "backing-off"}))
+          ->capture_default_str();
+  command->add_flag("--narrow-persistently", a->narrow_persistently, "Same as --narrowing persistent")
+      ->excludes(narrowing);
   command->add_flag("--no-smear", a->no_smear,
                    "Default strategy: always bisect the widest coordinate, not where the signals' conditions "
                    "vary most");
@@ -175,7 +182,9 @@ Run add_solve_command(CLI::App& app) {
     options.threads = a->threads;
     options.strategy = a->strategy == "paper" ? SearchStrategy::kPaper : SearchStrategy::kDefault;
     options.narrow = !a->no_narrow;
-    options.narrow_persistently = a->narrow_persistently;
+    options.narrowing = a->narrow_persistently || a->narrowing == "persistent" ? NarrowingPersistence::kPersistent
+                        : a->narrowing == "backing-off"                        ? NarrowingPersistence::kBackingOff
+                                                                               : NarrowingPersistence::kAuto;
     options.smear = !a->no_smear;
     options.resolve = !a->no_resolve;
     options.reorder = !a->keep_order;

@@ -43,6 +43,25 @@ enum class SearchStatus {
 };
 const char* to_string(SearchStatus status);
 
+// How the default strategy's narrowing (TDOA receiver side, SearchOptions::narrow) treats small
+// cells. Persisting pays where the receivers are barely determined by nearly exact data: there
+// the cells that no signal alone can empty pave a region far wider than the solutions, and only
+// the narrowing shrinks it (n = 4, m = 5: median 1.33 times less time, and a few clusters where
+// backing off leaves up to a hundred; docs/SEARCH.md, "Narrowing"). On noisy data the cells that
+// hold solutions cannot be narrowed, and persisting there costs 4 to 8 times the time.
+enum class NarrowingPersistence {
+  // kPersistent where c eps is at most a fiftieth of the width and the data leave at least -1
+  // degrees of freedom (SearchResult::degrees_of_freedom; n = 4 with m <= 6, n = 5 with m <= 4,
+  // n = 6 with m = 3), else kBackingOff.
+  kAuto,
+  // Narrow every cell below 1/256 of the extent, down to the width, whatever its ancestors gained.
+  kPersistent,
+  // Narrow cells only while they are at least 16 widths wide, and leave a cell's subtree
+  // unnarrowed until it is 16 times smaller where a round gains nothing.
+  kBackingOff,
+};
+const char* to_string(NarrowingPersistence persistence);
+
 // Called from the search thread that happens to report, at most every progress_interval s.
 struct SearchProgress {
   std::int64_t nodes = 0;
@@ -68,12 +87,11 @@ struct SearchOptions {
   // Default strategy, TDOA receiver side: narrow cells by certified interval Newton steps before
   // splitting them (off: bisection alone, to measure what narrowing gains).
   bool narrow = true;
-  // With `narrow`: keep narrowing every small cell, down to the width. By default a cell where a
-  // round gains nothing leaves its subtree unnarrowed until it is 16 times smaller, and cells
-  // within 16 times the width are only bisected, which saves time where solutions are; in a
-  // search expected to prove infeasibility just below the optimal eps (the probes of fit_eps),
-  // the cells one round cannot empty are emptied a few bisections later.
-  bool narrow_persistently = false;
+  // With `narrow`: whether every small cell is narrowed, down to the width (see
+  // NarrowingPersistence). Backing off saves time where solutions pave a region of their own; in
+  // a search expected to prove infeasibility just below the optimal eps (the probes of fit_eps,
+  // which persist), the cells one round cannot empty are emptied a few bisections later.
+  NarrowingPersistence narrowing = NarrowingPersistence::kAuto;
   // Default strategy, TDOA receiver side: bisect the coordinate along which the signals'
   // conditions on the receivers vary most over the cell (smear), among those at least a quarter
   // as wide as the widest (off: always the widest).
@@ -123,6 +141,9 @@ struct SearchResult {
   bool extent_from_diameter = false;         // the extent is the diameter (about every point)
   std::optional<double> diameter;            // every two points within it, if one was used
   int degrees_of_freedom = 0;                // unknowns - heard entries (> 0: under-determined)
+  // The narrowing persisted (SearchOptions::narrowing); with kAuto, `narrowing_reason` says why.
+  bool narrowed_persistently = false;
+  std::string narrowing_reason;
   std::vector<SearchCluster> clusters;       // largest first
   std::vector<Box> boxes;                    // with keep_boxes: every solution box, cluster by cluster
   std::vector<Box> open;                     // INCOMPLETE: cells not yet decided

@@ -131,7 +131,7 @@ BestFitResult fit_eps(const Instance& instance, const BestFitOptions& options) {
   };
   double ceiling = fit.eps_hi;  // probes at or above it were stopped by a limit (or eps_hi)
   enum class Probe { kDecided, kStopped, kUndecided };
-  search.narrow_persistently = true;  // the probes below eps_hi are expected to be infeasible
+  search.narrowing = NarrowingPersistence::kPersistent;  // the probes below eps_hi are expected to be infeasible
   auto probe_at = [&](double probe, double share) {
     double width = width_for(probe);
     for (int attempt = 0; attempt < 2; ++attempt, width /= 16) {

@@ -103,6 +103,32 @@ bool reorders(const Instance& instance, SearchSide side, const SearchOptions& op
          instance.mode == Mode::kTdoa && !choose_extent(instance, options).about_receiver_1;
 }
 
+// Where NarrowingPersistence::kAuto persists: nearly exact data (c eps at most this share of the
+// width) that leave at least kPersistFromFreedom degrees of freedom. Measured on the paper's setup
+// (n = 4, --width 1e-3, 20 instances per row, time persistent / backing off, median): exact m = 5
+// 0.75, m = 6 0.97, m = 7 0.99, m = 8 1.03, m = 10 1.01, m = 20 1.10; c eps = width / 50 (m = 5,
+// five seeds) 0.5 to 1.6, width / 5 1.2 to 1.7, jittered m = 20 (c eps = width) 6.
+constexpr double kPersistBelowWidthShare = 1.0 / 50;
+constexpr int kPersistFromFreedom = -1;
+
+// Resolves SearchOptions::narrowing into result->narrowed_persistently (and its reason, when
+// chosen automatically). Only the default strategy's TDOA receiver side narrows.
+void choose_narrowing(const Instance& instance, const SearchOptions& options, SearchResult* result) {
+  const bool narrows = options.narrow && options.strategy == SearchStrategy::kDefault &&
+                       result->side == SearchSide::kReceivers && instance.mode == Mode::kTdoa;
+  if (!narrows) return;
+  if (options.narrowing != NarrowingPersistence::kAuto) {
+    result->narrowed_persistently = options.narrowing == NarrowingPersistence::kPersistent;
+    return;
+  }
+  const double c_eps = instance.speed_per_time_unit() * result->eps;
+  if (c_eps <= kPersistBelowWidthShare * result->width && result->degrees_of_freedom >= kPersistFromFreedom) {
+    result->narrowed_persistently = true;
+    result->narrowing_reason = "nearly exact data (c eps at most 1/50 of the width) that leave " +
+                               std::to_string(result->degrees_of_freedom) + " degrees of freedom";
+  }
+}
+
 // A cluster with its solution boxes.
 struct Group {
   SearchCluster cluster;
@@ -331,6 +357,7 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   if (extent.diameter < std::numeric_limits<double>::infinity()) result.diameter = extent.diameter;
   result.width = options.width ? *options.width : std::max(c * result.eps, 1e-4 * result.extent);
   result.degrees_of_freedom = degrees_of_freedom(instance);
+  choose_narrowing(instance, options, &result);
   result.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 
   // The paper's Algorithm 1 knows no diameter (its node counts are theirs); leaving the diameter's
@@ -338,7 +365,7 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   const bool by_default = options.strategy == SearchStrategy::kDefault;
   const std::unique_ptr<search::Side> side =
       make_side(instance, result.side, result.eps, result.extent,
-                {by_default && options.narrow, options.narrow_persistently, by_default && options.smear,
+                {by_default && options.narrow, result.narrowed_persistently, by_default && options.smear,
                  by_default ? extent.diameter : std::numeric_limits<double>::infinity()});
   result.variables = reordered ? search::ordered_variable_names(order) : side->variables();
 
@@ -453,6 +480,15 @@ const char* to_string(SearchStatus status) {
     case SearchStatus::kAmbiguous: return "AMBIGUOUS";
     case SearchStatus::kInfeasible: return "INFEASIBLE";
     case SearchStatus::kIncomplete: return "INCOMPLETE";
+  }
+  return "?";
+}
+
+const char* to_string(NarrowingPersistence persistence) {
+  switch (persistence) {
+    case NarrowingPersistence::kAuto: return "auto";
+    case NarrowingPersistence::kPersistent: return "persistent";
+    case NarrowingPersistence::kBackingOff: return "backing-off";
   }
   return "?";
 }

@@ -32,6 +32,9 @@ std::string SearchResult::brief_report() const {
               " from receiver " + label(0) +
               " (chosen for speed; --keep-order: 1, 2, 3); configurations with receiver 1 at the origin\n";
   }
+  if (!narrowing_reason.empty()) {
+    report += "  narrowing every small cell: " + narrowing_reason + " (--narrowing backing-off: only where it gains)\n";
+  }
   report += "  " + std::to_string(clusters.size()) + " cluster(s), " + std::to_string(nodes) + " nodes in " +
             figure(seconds) + " s on " + std::to_string(threads) + " thread(s)\n";
   report += "  eps " + figure(eps) + ", extent " + figure(extent) +

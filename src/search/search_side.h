@@ -38,7 +38,7 @@ class Side {
 // ring sides was tried: more nodes for TDOA senders, little either way for TOA; see SENDERS.md.)
 struct BandSideOptions {
   bool narrow = false;
-  bool narrow_persistently = false;  // SearchOptions::narrow_persistently
+  bool narrow_persistently = false;  // SearchOptions::narrowing, resolved (SearchResult::narrowed_persistently)
   bool smear = false;
   // Every two points (receivers, sources) lie within this distance of each other, or any.
   double diameter = std::numeric_limits<double>::infinity();

@@ -109,9 +109,17 @@ expect 0 "^UNIQUE: one cluster" -- "$tdoa" solve "$data/unit-disc.csv" --width 1
 # searched again finer and excluded.
 expect 0 "wrote" -- "$tdoa" simulate -m 5 --seed 5004 -o "$work/m5"
 expect 0 "^UNIQUE: one cluster; 4 unverified cluster.s. searched again down to width 0.000125, 4 excluded" -- \
-  "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q --keep-order
+  "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q --keep-order --narrowing backing-off
 expect 0 "^AMBIGUOUS: 5 cluster.s.; 4 representative.s. not verified" -- \
-  "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q --no-resolve --keep-order
+  "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q --no-resolve --keep-order --narrowing backing-off
+# By default these nearly exact, exactly determined data are narrowed persistently (said so), and
+# no cluster is left to search again.
+expect 0 "narrowing every small cell: nearly exact data .* 0 degrees of freedom" -- \
+  "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 --keep-order
+expect 0 "^UNIQUE: one cluster$" -- "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q --keep-order
+expect 0 "^UNIQUE: one cluster$" -- "$tdoa" solve "$work/m5.csv" --eps 1e-9 --width 1e-3 --extent 2 -q --keep-order --narrow-persistently
+expect 2 "--narrowing: sometimes not in" -- "$tdoa" solve "$work/m5.csv" --narrowing sometimes
+expect 2 "excludes" -- "$tdoa" solve "$work/m5.csv" --narrowing persistent --narrow-persistently
 # With the file's diameter (every point within 2 of every other) receiver 3 goes to the origin
 # (receivers 2 and 3 are closest) and the extent is measured from it; the receivers are still
 # reported with receiver 1 at the origin. Without extent and diameter the default extent is
