@@ -240,7 +240,7 @@ bool BandCellTest::narrow(Cell& cell) {
     side_.receiver_boxes(cell.lo, cell.hi, &boxes_);
     if (outcome == Narrowing::kSame || width_sum() > kEnoughShrink * before) {
       // Little gained: try again only once the cell is several times smaller (unless asked to
-      // persist, SearchOptions::narrow_persistently).
+      // persist, SearchOptions::narrowing).
       if (round == 0 && !side_.narrows_persistently()) cell.witness.back() = radius / kBackOff;
       break;
     }

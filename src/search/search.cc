@@ -107,7 +107,7 @@ bool reorders(const Instance& instance, SearchSide side, const SearchOptions& op
 // width) that leave at least kPersistFromFreedom degrees of freedom. Measured on the paper's setup
 // (n = 4, --width 1e-3, 20 instances per row, time persistent / backing off, median): exact m = 5
 // 0.75, m = 6 0.97, m = 7 0.99, m = 8 1.03, m = 10 1.01, m = 20 1.10; c eps = width / 50 (m = 5,
-// five seeds) 0.5 to 1.6, width / 5 1.2 to 1.7, jittered m = 20 (c eps = width) 6.
+// five seeds) 0.24 to 1.6, width / 5 1.3 to 1.7, jittered m = 20 (c eps = width) 6.
 constexpr double kPersistBelowWidthShare = 1.0 / 50;
 constexpr int kPersistFromFreedom = -1;
 
