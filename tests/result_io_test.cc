@@ -34,7 +34,7 @@ Result example_result() {
     result.solutions.push_back(solution);
   }
   result.eps_auto = EpsBracket{2.5e-4, 2.6e-4, false, 7};
-  result.stats = {12345, 0.25, 2};
+  result.stats = {12345, 0.25, 2, "persistent"};
   return result;
 }
 
@@ -60,6 +60,7 @@ TEST(ResultJson, RoundTripsEveryField) {
   EXPECT_TRUE(std::isnan(b.solutions[1].max_residual));  // written as null
   EXPECT_EQ(b.stats.nodes, 12345);
   EXPECT_EQ(b.stats.threads, 2);
+  EXPECT_EQ(b.stats.narrowing, "persistent");
   ASSERT_TRUE(b.eps_auto.has_value());
   EXPECT_EQ(b.eps_auto->eps_lo, 2.5e-4);
   EXPECT_EQ(b.eps_auto->eps_hi, 2.6e-4);
@@ -67,7 +68,11 @@ TEST(ResultJson, RoundTripsEveryField) {
   EXPECT_EQ(b.eps_auto->searches, 7);
   Result plain = a;
   plain.eps_auto.reset();
-  EXPECT_FALSE(parse_result_json(format_result_json(plain)).eps_auto.has_value());
+  plain.stats.narrowing.clear();
+  const std::string plain_text = format_result_json(plain);
+  EXPECT_FALSE(parse_result_json(plain_text).eps_auto.has_value());
+  EXPECT_EQ(plain_text.find("narrowing"), std::string::npos);  // only where a search narrowed
+  EXPECT_TRUE(parse_result_json(plain_text).stats.narrowing.empty());
 }
 
 TEST(ResultJson, TruthReadsAsOneSolution) {
@@ -93,6 +98,9 @@ TEST(ResultJson, MismatchAndMalformedAreInputErrors) {
   std::string bracket = format_result_json(example_result());
   bracket.replace(bracket.find("\"closed\": false"), 15, "\"closed\": 0");
   EXPECT_INPUT_ERROR_AT_POINTER(parse_result_json(bracket), "/eps_auto/closed", "true or false");
+  std::string narrowing = format_result_json(example_result());
+  narrowing.replace(narrowing.find("\"persistent\""), 12, "\"sometimes\"");
+  EXPECT_INPUT_ERROR_AT_POINTER(parse_result_json(narrowing), "/stats/narrowing", "'persistent' or 'backing-off'");
 }
 
 TEST(AtomicWrite, ReplacesWholeAndLeavesNoTemporary) {

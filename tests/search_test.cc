@@ -1111,6 +1111,8 @@ TEST(Narrowing, AutoPersistsOnNearlyExactDataThatBarelyDetermineTheReceivers) {
     EXPECT_EQ(chosen.narrowed_persistently, c.persists) << chosen.brief_report();
     EXPECT_EQ(chosen.narrowing_reason.empty(), !c.persists) << chosen.narrowing_reason;
     EXPECT_EQ(chosen.brief_report().find("narrowing every small cell") != std::string::npos, c.persists);
+    EXPECT_TRUE(chosen.narrowed);
+    EXPECT_EQ(chosen.to_result(c.s.instance).stats.narrowing, c.persists ? "persistent" : "backing-off");
     // The same search as asking for that persistence (one thread: the same nodes, to the limit).
     search.narrowing = c.persists ? NarrowingPersistence::kPersistent : NarrowingPersistence::kBackingOff;
     const SearchResult asked = search_receivers(c.s.instance, search);
@@ -1125,11 +1127,16 @@ TEST(Narrowing, AutoPersistsOnNearlyExactDataThatBarelyDetermineTheReceivers) {
   // Only the default strategy with narrowing narrows at all.
   SearchOptions search = exact_search(1e-3);
   search.max_nodes = 3000;
+  const Simulation five = protocol_instance(5, 3);
   search.narrow = false;
-  EXPECT_FALSE(search_receivers(protocol_instance(5, 3).instance, search).narrowed_persistently);
+  const SearchResult bisecting = search_receivers(five.instance, search);
+  EXPECT_FALSE(bisecting.narrowed || bisecting.narrowed_persistently);
+  EXPECT_TRUE(bisecting.to_result(five.instance).stats.narrowing.empty());
   search.narrow = true;
   search.strategy = SearchStrategy::kPaper;
-  EXPECT_FALSE(search_receivers(protocol_instance(5, 3).instance, search).narrowed_persistently);
+  const SearchResult paper = search_receivers(five.instance, search);
+  EXPECT_FALSE(paper.narrowed || paper.narrowed_persistently);
+  EXPECT_TRUE(paper.to_result(five.instance).stats.narrowing.empty());
 }
 
 // On exactly determined data, narrowing persistently tells solutions apart that backing off

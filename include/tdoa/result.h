@@ -51,6 +51,9 @@ struct Stats {
   std::int64_t nodes = 0;
   double seconds = 0.0;
   int threads = 1;
+  // Searches whose cells were narrowed (default strategy, TDOA receivers): "persistent" or
+  // "backing-off" (SearchOptions::narrowing as resolved); empty otherwise.
+  std::string narrowing;
 };
 
 // `tdoa solve --eps auto`: the certified bracket of the smallest eps that explains the data.

@@ -141,7 +141,9 @@ struct SearchResult {
   bool extent_from_diameter = false;         // the extent is the diameter (about every point)
   std::optional<double> diameter;            // every two points within it, if one was used
   int degrees_of_freedom = 0;                // unknowns - heard entries (> 0: under-determined)
-  // The narrowing persisted (SearchOptions::narrowing); with kAuto, `narrowing_reason` says why.
+  // Whether cells were narrowed (SearchOptions::narrow, for the sides that narrow), and whether
+  // persistently (SearchOptions::narrowing); with kAuto, `narrowing_reason` says why it persisted.
+  bool narrowed = false;
   bool narrowed_persistently = false;
   std::string narrowing_reason;
   std::vector<SearchCluster> clusters;       // largest first

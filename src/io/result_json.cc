@@ -129,6 +129,7 @@ std::string format_result_json(const Result& result) {
   if (!result.open.empty()) out["open"] = boxes_json(result.open);
   if (!result.box_variables.empty()) out["box_variables"] = result.box_variables;
   out["stats"] = {{"nodes", result.stats.nodes}, {"seconds", result.stats.seconds}, {"threads", result.stats.threads}};
+  if (!result.stats.narrowing.empty()) out["stats"]["narrowing"] = result.stats.narrowing;
   return out.dump(2) + "\n";
 }
 
@@ -225,6 +226,12 @@ Result parse_result_json(std::string_view text, const std::string& file) {
     if (stats.has("nodes")) result.stats.nodes = stats.integer("nodes", 0, std::int64_t{1} << 62);
     if (stats.has("seconds")) result.stats.seconds = stats.number("seconds");
     if (stats.has("threads")) result.stats.threads = static_cast<int>(stats.integer("threads", 1, 1 << 20));
+    if (stats.has("narrowing")) {
+      result.stats.narrowing = stats.string("narrowing");
+      if (result.stats.narrowing != "persistent" && result.stats.narrowing != "backing-off") {
+        throw InputError(stats.where("narrowing"), "narrowing must be 'persistent' or 'backing-off'");
+      }
+    }
   }
   return result;
 }

@@ -117,6 +117,7 @@ void choose_narrowing(const Instance& instance, const SearchOptions& options, Se
   const bool narrows = options.narrow && options.strategy == SearchStrategy::kDefault &&
                        result->side == SearchSide::kReceivers && instance.mode == Mode::kTdoa;
   if (!narrows) return;
+  result->narrowed = true;
   if (options.narrowing != NarrowingPersistence::kAuto) {
     result->narrowed_persistently = options.narrowing == NarrowingPersistence::kPersistent;
     return;

@@ -69,6 +69,7 @@ Result SearchResult::to_result(const Instance& instance) const {
   result.stats.nodes = nodes;
   result.stats.seconds = seconds;
   result.stats.threads = threads;
+  if (narrowed) result.stats.narrowing = narrowed_persistently ? "persistent" : "backing-off";
   return result;
 }
 
