@@ -46,9 +46,10 @@ const char* to_string(SearchStatus status);
 // How the default strategy's narrowing (TDOA receiver side, SearchOptions::narrow) treats small
 // cells. Persisting pays where the receivers are barely determined by nearly exact data: there
 // the cells that no signal alone can empty pave a region far wider than the solutions, and only
-// the narrowing shrinks it (n = 4, m = 5: median 1.33 times less time, and a few clusters where
-// backing off leaves up to a hundred; docs/SEARCH.md, "Narrowing"). On noisy data the cells that
-// hold solutions cannot be narrowed, and persisting there costs 4 to 8 times the time.
+// the narrowing shrinks it (the paper's protocol at m = 5: a median 1.16 times less time per
+// instance, distinct solutions told apart, and at most 19 clusters left by a stopped search where
+// backing off left up to 380; docs/SEARCH.md, "Narrowing"). On noisy data the cells that hold
+// solutions cannot be narrowed, and persisting there costs 4 to 8 times the time.
 enum class NarrowingPersistence {
   // kPersistent where c eps is at most a fiftieth of the width and the data leave at least -1
   // degrees of freedom (SearchResult::degrees_of_freedom; n = 4 with m <= 6, n = 5 with m <= 4,

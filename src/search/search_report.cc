@@ -69,7 +69,10 @@ Result SearchResult::to_result(const Instance& instance) const {
   result.stats.nodes = nodes;
   result.stats.seconds = seconds;
   result.stats.threads = threads;
-  if (narrowed) result.stats.narrowing = narrowed_persistently ? "persistent" : "backing-off";
+  if (narrowed) {
+    result.stats.narrowing =
+        to_string(narrowed_persistently ? NarrowingPersistence::kPersistent : NarrowingPersistence::kBackingOff);
+  }
   return result;
 }
 
