@@ -1079,7 +1079,8 @@ TEST(ReceiverSearch, VerifiedClustersAreKeptWhenSearchingAgain) {
 }
 
 // NarrowingPersistence::kAuto persists on nearly exact data that barely determine the receivers
-// and backs off otherwise; asked for, either is what the search does.
+// or are asked for a fine width, and backs off otherwise; asked for, either is what the search
+// does.
 TEST(Narrowing, AutoPersistsOnNearlyExactDataThatBarelyDetermineTheReceivers) {
   SimulationOptions five_by_four;  // n = 5, m = 4: one entry more than unknowns
   five_by_four.receivers = 5;
@@ -1087,29 +1088,34 @@ TEST(Narrowing, AutoPersistsOnNearlyExactDataThatBarelyDetermineTheReceivers) {
   five_by_four.seed = 2;
   struct Case {
     Simulation s;
-    double eps;
+    double eps, width;
     bool persists;
     int freedom;
+    const char* why;
   };
-  const Case cases[] = {
-      {protocol_instance(5, 3), 1e-9, true, 0},   // n = 4, m = 5: exactly determined
-      {protocol_instance(5, 3), 1e-4, false, 0},  // c eps a tenth of the width: noisy enough
-      {jittered_unit_disc(5, 5003), 1e-3, false, 0},
-      {protocol_instance(6, 3), 1e-9, true, -1},
-      {protocol_instance(7, 3), 1e-9, false, -2},
-      {protocol_instance(20, 3), 1e-9, false, -15},
-      {simulate(five_by_four), 1e-9, true, -1},
+  const Case cases[] = {  // extent 2 (the setup's diameter)
+      {protocol_instance(5, 3), 1e-9, 1e-3, true, 0, "0 degrees of freedom"},  // n = 4, m = 5
+      {protocol_instance(5, 3), 1e-4, 1e-3, false, 0, ""},  // c eps a tenth of the width: noisy enough
+      {jittered_unit_disc(5, 5003), 1e-3, 1e-3, false, 0, ""},
+      {protocol_instance(6, 3), 1e-9, 1e-3, true, -1, "-1 degrees of freedom"},
+      {protocol_instance(7, 3), 1e-9, 1e-3, false, -2, ""},
+      {protocol_instance(20, 3), 1e-9, 1e-3, false, -15, ""},
+      {protocol_instance(20, 3), 1e-9, 5e-4, false, -15, ""},  // 1/4000 of the extent
+      {protocol_instance(20, 3), 1e-9, 2e-4, true, -15, "width of at most 1/5000 of the extent"},
+      {jittered_unit_disc(20, 20003), 1e-3, 2e-4, false, -15, ""},
+      {simulate(five_by_four), 1e-9, 1e-3, true, -1, "-1 degrees of freedom"},
   };
   for (const Case& c : cases) {
     SearchOptions search;
     search.eps = c.eps;
-    search.width = 1e-3;
+    search.width = c.width;
     search.threads = 1;
     search.max_nodes = 3000;
     const SearchResult chosen = search_receivers(c.s.instance, search);
     EXPECT_EQ(chosen.degrees_of_freedom, c.freedom);
     EXPECT_EQ(chosen.narrowed_persistently, c.persists) << chosen.brief_report();
     EXPECT_EQ(chosen.narrowing_reason.empty(), !c.persists) << chosen.narrowing_reason;
+    EXPECT_NE(chosen.narrowing_reason.find(c.why), std::string::npos) << chosen.narrowing_reason;
     EXPECT_EQ(chosen.brief_report().find("narrowing every small cell") != std::string::npos, c.persists);
     EXPECT_TRUE(chosen.narrowed);
     EXPECT_EQ(chosen.to_result(c.s.instance).stats.narrowing, c.persists ? "persistent" : "backing-off");

@@ -44,16 +44,19 @@ enum class SearchStatus {
 const char* to_string(SearchStatus status);
 
 // How the default strategy's narrowing (TDOA receiver side, SearchOptions::narrow) treats small
-// cells. Persisting pays where the receivers are barely determined by nearly exact data: there
+// cells. Persisting pays on nearly exact data where the receivers are barely determined: there
 // the cells that no signal alone can empty pave a region far wider than the solutions, and only
 // the narrowing shrinks it (the paper's protocol at m = 5: a median 1.16 times less time per
 // instance, distinct solutions told apart, and at most 19 clusters left by a stopped search where
-// backing off left up to 380; docs/SEARCH.md, "Narrowing"). On noisy data the cells that hold
-// solutions cannot be narrowed, and persisting there costs 4 to 8 times the time.
+// backing off left up to 380); and on nearly exact data at fine widths, where cells near a
+// solution collapse to it (m = 7 to 50 at the default width: 1.06 to 1.45 times less time in
+// median; docs/SEARCH.md, "Narrowing"). On noisy data the cells that hold solutions cannot be
+// narrowed, and persisting there costs 4 to 8 times the time.
 enum class NarrowingPersistence {
-  // kPersistent where c eps is at most a fiftieth of the width and the data leave at least -1
-  // degrees of freedom (SearchResult::degrees_of_freedom; n = 4 with m <= 6, n = 5 with m <= 4,
-  // n = 6 with m = 3), else kBackingOff.
+  // kPersistent where c eps is at most a fiftieth of the width and either the data leave at least
+  // -1 degrees of freedom (SearchResult::degrees_of_freedom; n = 4 with m <= 6, n = 5 with m <= 4,
+  // n = 6 with m = 3) or the width is at most 1/5000 of the extent (the default width is 1/10000),
+  // else kBackingOff.
   kAuto,
   // Narrow every cell below 1/256 of the extent, down to the width, whatever its ancestors gained.
   kPersistent,
