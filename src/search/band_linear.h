@@ -191,10 +191,16 @@ bool clip_is_empty(const LinearPiece<Ops, double>& piece, Farkas* farkas, double
   // the Farkas combination, and no polygon need be clipped. The most violated one is taken.
   double best_margin = 0;
   int best = -1;
+  // Half-planes that hold on the whole box cannot cut the polygon inside it: not clipped.
+  int cutting[kMaxHalfPlanes];
+  int cuts = 0;
   for (int c = 4; c < piece.count; ++c) {
     const HalfPlane<double>& h = piece.planes[c];
-    const double margin = -(std::abs(h.ax) * hx + std::abs(h.ay) * hy) - h.b;
+    const double reach = std::abs(h.ax) * hx + std::abs(h.ay) * hy;
+    const double margin = -reach - h.b;
     if (margin > best_margin) best_margin = margin, best = c;
+    cutting[cuts] = c;  // kept where it cuts (no branch on the data)
+    cuts += reach > h.b ? 1 : 0;
   }
   if (best >= 0) {
     // -a = |a_x| (-sign a_x, 0) + |a_y| (0, -sign a_y): sides 3 or 1 and 0 or 2.
@@ -205,7 +211,8 @@ bool clip_is_empty(const LinearPiece<Ops, double>& piece, Farkas* farkas, double
     return true;
   }
   double excess[kMaxVertices];
-  for (int c = 4; c < piece.count; ++c) {
+  for (int k = 0; k < cuts; ++k) {
+    const int c = cutting[k];
     const HalfPlane<double>& h = piece.planes[c];
     // Only the extremes in the loop (no branch, no dependence through memory); the lowest vertex
     // is looked up only when the polygon is gone.
