@@ -103,9 +103,9 @@ bool reorders(const Instance& instance, SearchSide side, const SearchOptions& op
          instance.mode == Mode::kTdoa && !choose_extent(instance, options).about_receiver_1;
 }
 
-// Where NarrowingPersistence::kAuto persists: nearly exact data (c eps at most this share of the
-// width) that leave at least kPersistFromFreedom degrees of freedom, or are asked for a width of
-// at most kPersistBelowExtentShare of the extent. Measured on the paper's setup (n = 4, 2 threads,
+// Where NarrowingPersistence::kAuto persists: nearly exact data (c eps at most 1 / kWidthPerCEps
+// of the width) that leave at least kPersistFromFreedom degrees of freedom, or are asked for a
+// width of at most 1 / kExtentPerWidth of the extent. Measured on the paper's setup (n = 4, 2 threads,
 // time persistent / backing off per instance, median; docs/SEARCH.md, "Narrowing"): at --width
 // 1e-3 (1/2000 of the extent) exact m = 5 0.86 (100 instances), m = 6 0.97, m = 7 0.99, m = 8
 // 1.03, m = 10 1.01, m = 20 1.10 (20 each); c eps = width / 50 (m = 5, five seeds) 0.24 to 1.6,
@@ -113,9 +113,9 @@ bool reorders(const Instance& instance, SearchSide side, const SearchOptions& op
 // at 3e-4 0.85 and 0.88, at 2e-4 (the default, 1/10000) m = 7 to 50 0.69 to 0.94, at 1e-5 and
 // 1e-7 m = 20 0.78 and 0.79 (10 or 8 instances each). Backing off narrows no cell at all once 16
 // widths exceed 1/256 of the extent (widths above 1/4096 of it).
-constexpr double kPersistBelowWidthShare = 1.0 / 50;
+constexpr int kWidthPerCEps = 50;
 constexpr int kPersistFromFreedom = -1;
-constexpr double kPersistBelowExtentShare = 1.0 / 5000;
+constexpr int kExtentPerWidth = 5000;
 
 // Resolves SearchOptions::narrowing into result->narrowed_persistently (and its reason, when
 // chosen automatically). Only the default strategy's TDOA receiver side narrows.
@@ -129,14 +129,14 @@ void choose_narrowing(const Instance& instance, const SearchOptions& options, Se
     return;
   }
   const double c_eps = instance.speed_per_time_unit() * result->eps;
-  if (!(c_eps <= kPersistBelowWidthShare * result->width)) return;
-  const std::string exact = "nearly exact data (c eps at most 1/50 of the width)";
+  if (!(kWidthPerCEps * c_eps <= result->width)) return;
+  const std::string exact = "nearly exact data (c eps at most 1/" + std::to_string(kWidthPerCEps) + " of the width)";
   if (result->degrees_of_freedom >= kPersistFromFreedom) {
     result->narrowed_persistently = true;
     result->narrowing_reason = exact + " that leave " + std::to_string(result->degrees_of_freedom) + " degrees of freedom";
-  } else if (result->width <= kPersistBelowExtentShare * result->extent) {
+  } else if (kExtentPerWidth * result->width <= result->extent) {
     result->narrowed_persistently = true;
-    result->narrowing_reason = exact + " at a width of at most 1/5000 of the extent";
+    result->narrowing_reason = exact + " at a width of at most 1/" + std::to_string(kExtentPerWidth) + " of the extent";
   }
 }
 
@@ -376,7 +376,7 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   const bool by_default = options.strategy == SearchStrategy::kDefault;
   const std::unique_ptr<search::Side> side =
       make_side(instance, result.side, result.eps, result.extent,
-                {by_default && options.narrow, result.narrowed_persistently, by_default && options.smear,
+                {result.narrowed, result.narrowed_persistently, by_default && options.smear,
                  by_default ? extent.diameter : std::numeric_limits<double>::infinity()});
   result.variables = reordered ? search::ordered_variable_names(order) : side->variables();
 
