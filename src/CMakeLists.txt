@@ -22,6 +22,7 @@ add_library(tdoa
   search/band_contractor.cc
   search/band_receiver_side.cc
   search/band_smear.cc
+  search/pair_bounds.cc
   search/ring_test.cc
   search/ring_certificate.cc
   search/ring_exact.cc

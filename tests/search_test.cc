@@ -5,6 +5,7 @@
 #include "search/band_smear.h"
 #include "search/band_test.h"
 #include "search/engine.h"
+#include "search/pair_bounds.h"
 #include "search/search_side.h"
 #include "test_support.h"
 
@@ -618,6 +619,83 @@ TEST(BandTest, OutsideTheExtentOnlyWhenCertain) {
   EXPECT_TRUE(certainly_outside_extent(box(1.0 + 1e-12, 2.0, 0.0, 0.0), 1));
   EXPECT_TRUE(certainly_outside_extent(box(0.8, 1.0, -1.0, -0.7), 1));     // 0.64 + 0.49 > 1
   EXPECT_TRUE(certainly_outside_extent(box(-3.0, -2.0, 2.0, 3.0), 2));
+}
+
+// Two receiver boxes are pruned as closer than a signal's range difference between them only when
+// certainly so: a tie (the boxes' farthest points exactly that far apart) is kept, in any unit.
+TEST(PairBounds, TooCloseOnlyWhenCertain) {
+  auto box = [](double x_lo, double x_hi, double y_lo, double y_hi) {
+    ReceiverBox b;
+    b.x_lo = x_lo, b.x_hi = x_hi, b.y_lo = y_lo, b.y_hi = y_hi;
+    return b;
+  };
+  BandProblem problem;  // speed 1, seconds
+  const ReceiverBox origin = box(0, 0, 0, 0);
+  EXPECT_FALSE(search::certainly_too_close(problem, origin, box(0.5, 0.5, 0, 0), 0, 0.5));  // exactly 0.5: kept
+  EXPECT_FALSE(search::certainly_too_close(problem, box(0.5, 0.5, 0, 0), origin, 0.5, 0));
+  EXPECT_TRUE(search::certainly_too_close(problem, origin, box(std::nextafter(0.5, 0.0), 0.5 - 1e-16, 0, 0), 0, 0.5));
+  EXPECT_TRUE(search::certainly_too_close(problem, origin, box(0.2, 0.3, -0.3, 0.3), 0.75, 0.25));  // corners 0.42 away
+  EXPECT_FALSE(search::certainly_too_close(problem, origin, box(0.2, 0.3, -0.4, 0.4), 0.75, 0.25));  // 0.3^2 + 0.4^2 = 0.5^2
+  EXPECT_FALSE(search::certainly_too_close(problem, box(-0.1, 0, 0, 0), box(0, 0.4, 0, 0), 0.5, 0));  // 0.5 across both
+  // The tolerance of both entries: 0.5 - 2 eps.
+  problem.eps = 0.01;
+  EXPECT_FALSE(search::certainly_too_close(problem, origin, box(0.48, 0.48, 0, 0), 0, 0.5));
+  EXPECT_TRUE(search::certainly_too_close(problem, origin, box(0.479, 0.479, 0, 0), 0, 0.5));
+  // Milliseconds at 343 m/s: 1 ms is 0.343 m, which no double is; 0.343 +- 1e-15 is decided, 0.343 kept.
+  problem.eps = 0;
+  problem.speed = 343, problem.time_unit = TimeUnit::kMilliseconds;
+  EXPECT_TRUE(search::certainly_too_close(problem, origin, box(0.343 - 1e-15, 0.343 - 1e-15, 0, 0), 0, 1));
+  EXPECT_FALSE(search::certainly_too_close(problem, origin, box(0.343 + 1e-15, 0.343 + 1e-15, 0, 0), 0, 1));
+}
+
+// Each pair's bound comes from the signal both heard whose times differ most, never from one that
+// either missed; the truth satisfies every bound, and boxes around it are never excluded, while
+// shrinking two receivers towards each other below their bound is.
+TEST(PairBounds, TheTruthSatisfiesThemAndPairsTooCloseAreExcluded) {
+  SimulationOptions options;
+  options.signals = 12;
+  options.seed = 7;
+  const Simulation simulation = simulate(options);
+  Instance instance = simulation.instance;
+  const double eps = 1e-9;
+  // Receiver 1 misses the signal whose times at receivers 0 and 1 differ most.
+  int widest = 0;
+  for (int j = 0; j < instance.num_signals(); ++j) {
+    if (std::abs(instance.times(0, j) - instance.times(1, j)) > std::abs(instance.times(0, widest) - instance.times(1, widest))) widest = j;
+  }
+  const double removed = std::abs(instance.times(0, widest) - instance.times(1, widest));
+  instance.times(1, widest) = std::nan("");
+  const std::vector<search::PairBound> bounds = search::make_pair_bounds(instance, eps);
+  ASSERT_EQ(bounds.size(), 6u);
+  const Eigen::MatrixXd& m = simulation.truth.receivers;
+  for (const search::PairBound& bound : bounds) {
+    double most = 0;
+    for (int j = 0; j < instance.num_signals(); ++j) {
+      if (!instance.heard(bound.a, j) || !instance.heard(bound.b, j)) continue;
+      most = std::max(most, std::abs(instance.times(bound.a, j) - instance.times(bound.b, j)));
+    }
+    EXPECT_EQ(std::abs(bound.time_a - bound.time_b), most) << bound.a << ", " << bound.b;
+    EXPECT_NEAR(bound.apart, most - 2 * eps, 1e-15);
+    EXPECT_LE(bound.apart, (m.col(bound.a) - m.col(bound.b)).norm());  // exact data: the truth meets it
+    if (bound.a == 0 && bound.b == 1) {
+      EXPECT_LT(std::abs(bound.time_a - bound.time_b), removed);
+    }
+  }
+  BandProblem problem;
+  problem.eps = eps;
+  std::vector<ReceiverBox> boxes;
+  for (int i = 0; i < instance.num_receivers(); ++i) boxes.push_back(point_box(m(0, i), m(1, i), 1e-3));
+  EXPECT_FALSE(search::pair_bounds_exclude(problem, bounds, boxes));
+  // Receiver 3 moved onto receiver 2, whose bound with it is positive (a signal's times differ).
+  const search::PairBound* pair23 = nullptr;
+  for (const search::PairBound& bound : bounds) {
+    if (bound.a == 2 && bound.b == 3) pair23 = &bound;
+  }
+  ASSERT_NE(pair23, nullptr);
+  ASSERT_GT(pair23->apart, 0.01);
+  boxes[3] = point_box(m(0, 2) + 0.5 * pair23->apart, m(1, 2), 1e-3);
+  EXPECT_TRUE(search::pair_bounds_exclude(problem, bounds, boxes));
+  EXPECT_FALSE(search::pair_bounds_exclude(problem, {}, boxes));
 }
 
 // Two receiver boxes are pruned as farther apart than the diameter only when certainly so.

@@ -49,6 +49,18 @@ bool certainly_apart(const ReceiverBox& a, const ReceiverBox& b, double distance
                          distance);
 }
 
+bool certainly_too_close(const BandProblem& problem, const ReceiverBox& a, const ReceiverBox& b, double time_a,
+                         double time_b) {
+  CGAL::Protect_FPU_rounding<true> protect;
+  const Interval c = speed_per_unit(problem);
+  const Interval apart = c * CGAL::abs(Interval(time_a) - Interval(time_b)) - Interval(2) * c * Interval(problem.eps);
+  if (!(apart.inf() > 0)) return false;
+  // The farthest two points of the boxes are corners: their offsets along each axis.
+  const Interval fx = CGAL::max(Interval(a.x_hi) - b.x_lo, Interval(b.x_hi) - a.x_lo);
+  const Interval fy = CGAL::max(Interval(a.y_hi) - b.y_lo, Interval(b.y_hi) - a.y_lo);
+  return (fx * fx + fy * fy).sup() < (apart * apart).inf();
+}
+
 namespace {
 
 using IntervalSignal = KernelSignal<Interval>;

@@ -1,9 +1,11 @@
-// The receiver side for TDOA data: receiver coordinates in the gauge frame, each cell tested
-// signal by signal with the certified band test (band_test.h), narrowed (band_contractor.h) and
-// split where the signals' conditions vary most (band_smear.h).
+// The receiver side for TDOA data: receiver coordinates in the gauge frame, each cell checked
+// against the receivers' pair bounds (pair_bounds.h), tested signal by signal with the certified
+// band test (band_test.h), narrowed (band_contractor.h) and split where the signals' conditions
+// vary most (band_smear.h).
 #include "search/band_contractor.h"
 #include "search/band_smear.h"
 #include "search/band_test.h"
+#include "search/pair_bounds.h"
 #include "search/search_side.h"
 #include "search/smear.h"
 
@@ -86,6 +88,7 @@ class BandReceiverSide : public Side {
       }
       signals_.push_back(std::move(signal));
     }
+    if (options.pair_bounds) pair_bounds_ = make_pair_bounds(instance, eps);
   }
 
   Cell root() const override {
@@ -107,6 +110,8 @@ class BandReceiverSide : public Side {
   }
 
   std::unique_ptr<CellTest> make_test() const override { return std::make_unique<BandCellTest>(*this); }
+
+  const std::vector<PairBound>& pair_bounds() const { return pair_bounds_; }
 
   // Receiver k (0-based) of a cell: 0 is the origin, 1 has x only, then (x, y) pairs.
   void receiver_boxes(const std::vector<double>& lo, const std::vector<double>& hi,
@@ -142,6 +147,7 @@ class BandReceiverSide : public Side {
  private:
   int n_;
   BandSideOptions options_;
+  std::vector<PairBound> pair_bounds_;
   BandProblem problem_;
   std::vector<SignalData> signals_;
 };
@@ -166,6 +172,7 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
       }
     }
   }
+  if (pair_bounds_exclude(problem, side_.pair_bounds(), boxes_)) return false;
   const std::vector<SignalData>& signals = side_.signals();
   const bool smears = side_.smears();
   if (smears) sources_.assign(2 * signals.size(), std::nan(""));

@@ -173,6 +173,12 @@ bool certainly_outside_extent(const ReceiverBox& box, double extent);
 // Certified: true only if no point of box `a` is within `distance` of a point of box `b`.
 bool certainly_apart(const ReceiverBox& a, const ReceiverBox& b, double distance);
 
+// Certified: true only if every point of box `a` is closer to every point of box `b` than
+// c |time_a - time_b| - 2 c eps: then no source explains two arrival times that far apart within
+// eps (a difference of distances from one source never exceeds the distance of the receivers).
+bool certainly_too_close(const BandProblem& problem, const ReceiverBox& a, const ReceiverBox& b, double time_a,
+                         double time_b);
+
 // The tightest rigorous radius of a box around a centre (interval arithmetic, rounded up).
 double certified_radius(double x_lo, double x_hi, double y_lo, double y_hi, double cx, double cy);
 

@@ -371,12 +371,12 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   choose_narrowing(instance, options, &result);
   result.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 
-  // The paper's Algorithm 1 knows no diameter (its node counts are theirs); leaving the diameter's
-  // bounds out only keeps more, so its claim holds all the same.
+  // The paper's Algorithm 1 knows no diameter and no pair bounds (its node counts are theirs);
+  // leaving them out only keeps more, so its claim holds all the same.
   const bool by_default = options.strategy == SearchStrategy::kDefault;
   const std::unique_ptr<search::Side> side =
       make_side(instance, result.side, result.eps, result.extent,
-                {result.narrowed, result.narrowed_persistently, by_default && options.smear,
+                {result.narrowed, result.narrowed_persistently, by_default && options.smear, by_default,
                  by_default ? extent.diameter : std::numeric_limits<double>::infinity()});
   result.variables = reordered ? search::ordered_variable_names(order) : side->variables();
 

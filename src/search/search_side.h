@@ -40,6 +40,9 @@ struct BandSideOptions {
   bool narrow = false;
   bool narrow_persistently = false;  // SearchOptions::narrowing, resolved (SearchResult::narrowed_persistently)
   bool smear = false;
+  // Prune a cell where two receivers' boxes are certainly closer than some signal's range
+  // difference between them allows (no source can make it larger than their distance).
+  bool pair_bounds = false;
   // Every two points (receivers, sources) lie within this distance of each other, or any.
   double diameter = std::numeric_limits<double>::infinity();
 };
