@@ -1035,6 +1035,38 @@ TEST(ReceiverSearch, NarrowingCertifiesFineWidthsInFewNodes) {
   EXPECT_LT(narrowed.nodes, bisected.nodes) << bisected.brief_report();
 }
 
+// The pair bounds discard the cells the bands would discard too (and the few the bands leave
+// undecided): with them the search visits no more nodes, keeps no box it would not keep without
+// them and still encloses the truth, on exact and jittered data; on these instances the bands
+// decide every cell, so nodes and boxes are the same.
+TEST(ReceiverSearch, PairBoundsChangeNoVerdict) {
+  for (const double noise : {0.0, 5e-4}) {
+    SimulationOptions options;
+    options.signals = 10;
+    options.seed = 10011;
+    options.uniform_noise = noise;
+    const Simulation s = simulate(options);
+    SearchOptions search = exact_search(1e-2);
+    search.eps = noise > 0 ? 1e-3 : 1e-9;
+    search.keep_boxes = true;
+    search.threads = 1;
+    const SearchResult with = search_receivers(s.instance, search);
+    search.pair_bounds = false;
+    const SearchResult without = search_receivers(s.instance, search);
+    EXPECT_EQ(with.status, without.status) << with.brief_report() << without.brief_report();
+    EXPECT_LE(with.nodes, without.nodes) << "noise " << noise;
+    EXPECT_EQ(with.nodes, without.nodes) << "noise " << noise;
+    EXPECT_EQ(with.clusters.size(), without.clusters.size()) << "noise " << noise;
+    EXPECT_TRUE(encloses(with, truth_coordinates(s.instance, with, s.truth))) << "noise " << noise;
+    EXPECT_EQ(with.boxes.size(), without.boxes.size()) << "noise " << noise;
+    for (const Box& box : with.boxes) {
+      bool found = false;
+      for (const Box& other : without.boxes) found = found || (box.lower == other.lower && box.upper == other.upper);
+      EXPECT_TRUE(found) << "noise " << noise;
+    }
+  }
+}
+
 TEST(ReceiverSearch, VerifiedRepresentativesKeepTheirSourcesWithinTheExtent) {
   // Refinement from a box of this cluster once pushed a source to 3e14, where every distance is
   // rounded to 1/16 and the residuals cancelled: it was reported as verified.

@@ -94,6 +94,7 @@ int run_protocol(const ProtocolArgs& a) {
           options.narrow = strategy != "bisect";  // "bisect": the default strategy without narrowing
           options.smear = strategy != "widest";   // "widest": the default strategy bisecting the widest coordinate
           options.reorder = strategy != "keep-order";  // "keep-order": the gauge on receivers 1, 2, 3
+          options.pair_bounds = strategy != "no-pair-bounds";  // "no-pair-bounds": the default without them
           // "persistent" and "backing-off": --narrowing persistent or backing-off ("default": auto)
           if (strategy == "persistent") options.narrowing = tdoa::NarrowingPersistence::kPersistent;
           if (strategy == "backing-off") options.narrowing = tdoa::NarrowingPersistence::kBackingOff;
@@ -254,9 +255,9 @@ int main(int argc, char** argv) {
   protocol->add_option("--runs", p.runs, "Instances per m")->capture_default_str();
   protocol->add_option("--m", p.signals, "Numbers of signals")->delimiter(',');
   protocol->add_option("--noise", p.noises, "exact and/or jitter")->delimiter(',');
-  protocol->add_option("--strategies", p.strategies, "default, bisect (default without narrowing), widest (default bisecting the widest coordinate), keep-order (default with the gauge on receivers 1, 2, 3), persistent (default narrowing every small cell, --narrowing persistent), backing-off (default narrowing only while it gains, --narrowing backing-off), no-diameter (default on the instances without the setup's diameter: extent 2 about receiver 1, as before 2026-12-21) and/or paper")
+  protocol->add_option("--strategies", p.strategies, "default, bisect (default without narrowing), widest (default bisecting the widest coordinate), keep-order (default with the gauge on receivers 1, 2, 3), persistent (default narrowing every small cell, --narrowing persistent), backing-off (default narrowing only while it gains, --narrowing backing-off), no-diameter (default on the instances without the setup's diameter: extent 2 about receiver 1, as before 2026-12-21), no-pair-bounds (default without the receivers' pair bounds) and/or paper")
       ->delimiter(',')
-      ->check(CLI::IsMember({"default", "bisect", "widest", "keep-order", "persistent", "backing-off", "no-diameter", "paper"}));
+      ->check(CLI::IsMember({"default", "bisect", "widest", "keep-order", "persistent", "backing-off", "no-diameter", "no-pair-bounds", "paper"}));
   protocol->add_option("--max-seconds", p.max_seconds, "Limit per search")->capture_default_str();
   protocol->add_option("--threads", p.threads, "Threads (0: all)");
   protocol->add_flag("--default-extent", p.default_extent,

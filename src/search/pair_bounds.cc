@@ -1,5 +1,6 @@
 #include "search/pair_bounds.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tdoa::search {

@@ -4,7 +4,8 @@
 // certainly closer than that holds no solution, whatever the other signals say. Checked before
 // any signal's test (default strategy): a few flops per pair, where the band proof it spares costs
 // thousands of cycles (on exact and jittered m = 20 protocol instances 12 to 19 % of the pruned
-// cells fail it). The band test implies the same bound, so the verdicts stay those of the bands.
+// cells fail it). The band test implies the same bound, so it discards what the bands would (and
+// the few cells they leave undecided at their depth limit).
 #pragma once
 
 #include "search/band_test.h"

@@ -376,7 +376,8 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   const bool by_default = options.strategy == SearchStrategy::kDefault;
   const std::unique_ptr<search::Side> side =
       make_side(instance, result.side, result.eps, result.extent,
-                {result.narrowed, result.narrowed_persistently, by_default && options.smear, by_default,
+                {result.narrowed, result.narrowed_persistently, by_default && options.smear,
+                 by_default && options.pair_bounds,
                  by_default ? extent.diameter : std::numeric_limits<double>::infinity()});
   result.variables = reordered ? search::ordered_variable_names(order) : side->variables();
 
