@@ -624,13 +624,9 @@ TEST(BandTest, OutsideTheExtentOnlyWhenCertain) {
 // Two receiver boxes are pruned as closer than a signal's range difference between them only when
 // certainly so: a tie (the boxes' farthest points exactly that far apart) is kept, in any unit.
 TEST(PairBounds, TooCloseOnlyWhenCertain) {
-  auto box = [](double x_lo, double x_hi, double y_lo, double y_hi) {
-    ReceiverBox b;
-    b.x_lo = x_lo, b.x_hi = x_hi, b.y_lo = y_lo, b.y_hi = y_hi;
-    return b;
-  };
+  auto box = [](double x_lo, double x_hi, double y_lo, double y_hi) { return search::PlaneBox{x_lo, x_hi, y_lo, y_hi}; };
   BandProblem problem;  // speed 1, seconds
-  const ReceiverBox origin = box(0, 0, 0, 0);
+  const search::PlaneBox origin = box(0, 0, 0, 0);
   EXPECT_FALSE(search::certainly_too_close(problem, origin, box(0.5, 0.5, 0, 0), 0, 0.5));  // exactly 0.5: kept
   EXPECT_FALSE(search::certainly_too_close(problem, box(0.5, 0.5, 0, 0), origin, 0.5, 0));
   EXPECT_TRUE(search::certainly_too_close(problem, origin, box(std::nextafter(0.5, 0.0), 0.5 - 1e-16, 0, 0), 0, 0.5));

@@ -1,6 +1,7 @@
 // The sender side of the search and TOA data: the ring test against brute force and its
 // certificate, soundness for TDOA (m = 3) and TOA, agreement of the two sides, the automatic
 // choice of side, determinism.
+#include "search/pair_bounds.h"
 #include "search/ring_exact.h"
 #include "search/ring_test.h"
 #include "test_support.h"
@@ -345,6 +346,62 @@ TEST(SenderSearch, ToaAlwaysEnclosesTheTruth) {
     const SearchResult receivers = search_receivers(s.instance, options);
     EXPECT_TRUE(encloses(receivers, search_variables_of(s.instance, receivers, s.truth)))
         << "n " << n << " m " << m;
+  }
+}
+
+// Times of flight bound two centres' distance above by the sum of one free point's two ranges
+// (plus 2 c eps) and below by their difference; a cell is discarded only when certainly outside.
+TEST(PairBounds, TimesOfFlightBoundTheCentresBothWays) {
+  search::BandProblem problem;  // speed 1, seconds
+  const search::PlaneBox origin{0, 0, 0, 0};
+  EXPECT_FALSE(search::certainly_too_far(problem, origin, {1.5, 2, 0, 0}, 1, 0.5));  // exactly 1.5: kept
+  EXPECT_TRUE(search::certainly_too_far(problem, origin, {1.5 + 1e-15, 2, 0, 0}, 1, 0.5));
+  EXPECT_FALSE(search::certainly_too_far(problem, {-1, 0, -1, 0}, {0.9, 2, 0.9, 2}, 1, 0.5));  // 0.9 sqrt 2 < 1.5
+  EXPECT_TRUE(search::certainly_too_far(problem, {-1, 0, -1, 0}, {1.1, 2, 1.1, 2}, 1, 0.5));   // 1.1 sqrt 2 > 1.5
+  problem.eps = 0.01;
+  EXPECT_FALSE(search::certainly_too_far(problem, origin, {1.51, 2, 0, 0}, 1, 0.5));  // 1.5 + 2 eps
+  EXPECT_TRUE(search::certainly_too_far(problem, origin, {1.521, 2, 0, 0}, 1, 0.5));
+
+  // Free point 0 hears centres 0, 1, 2; free point 1 hears 0 and 2, and an extent ring (ignored).
+  const std::vector<std::vector<Ring>> rings = {{{0, 1.0}, {1, 0.25}, {2, 0.5}},
+                                                {{0, 0.75}, {2, 0.8}, {1, 0.0, true, 2.0}}};
+  problem.eps = 0;
+  const std::vector<search::PairBound> bounds = search::make_ring_pair_bounds(rings, 3, 1.0, 0.0);
+  ASSERT_EQ(bounds.size(), 3u);
+  EXPECT_DOUBLE_EQ(bounds[0].apart, 0.75);   // centres 0, 1: |1 - 0.25|
+  EXPECT_DOUBLE_EQ(bounds[0].within, 1.25);  // 1 + 0.25
+  EXPECT_DOUBLE_EQ(bounds[1].apart, 0.5);    // centres 0, 2: |1 - 0.5| beats |0.75 - 0.8|
+  EXPECT_DOUBLE_EQ(bounds[1].within, 1.5);   // 1 + 0.5 beats 0.75 + 0.8
+  EXPECT_DOUBLE_EQ(bounds[2].apart, 0.25);   // centres 1, 2: free point 0 only
+  EXPECT_DOUBLE_EQ(bounds[2].within, 0.75);
+  std::vector<PointBox> boxes = {box_around(0, 0, 0), box_around(1, 0, 0.1), box_around(0.9, 0.5, 0.1)};
+  EXPECT_FALSE(search::pair_bounds_exclude(problem, bounds, boxes));
+  boxes[1] = box_around(0.3, 0, 0.1);  // closer than 0.75 to centre 0
+  EXPECT_TRUE(search::pair_bounds_exclude(problem, bounds, boxes));
+  boxes[1] = box_around(1, 0, 0.1), boxes[2] = box_around(1.7, 0, 0.1);  // farther than 1.5 from centre 0
+  EXPECT_TRUE(search::pair_bounds_exclude(problem, bounds, boxes));
+}
+
+// On both TOA sides the pair bounds change no verdict: the same nodes, the same boxes.
+TEST(SenderSearch, ToaPairBoundsChangeNoVerdict) {
+  const Simulation s = unit_disc(5, 6, 700, true);
+  for (const bool senders : {true, false}) {
+    SearchOptions options;
+    options.eps = 1e-9;
+    options.width = 2e-3;
+    options.keep_boxes = true;
+    options.threads = 1;
+    const SearchResult with = senders ? search_senders(s.instance, options) : search_receivers(s.instance, options);
+    options.pair_bounds = false;
+    const SearchResult without = senders ? search_senders(s.instance, options) : search_receivers(s.instance, options);
+    EXPECT_EQ(with.status, without.status) << "senders " << senders;
+    EXPECT_EQ(with.nodes, without.nodes) << "senders " << senders;
+    EXPECT_TRUE(encloses(with, search_variables_of(s.instance, with, s.truth))) << "senders " << senders;
+    ASSERT_EQ(with.boxes.size(), without.boxes.size()) << "senders " << senders;
+    for (std::size_t k = 0; k < with.boxes.size(); ++k) {
+      EXPECT_EQ(with.boxes[k].lower, without.boxes[k].lower) << "senders " << senders;
+      EXPECT_EQ(with.boxes[k].upper, without.boxes[k].upper) << "senders " << senders;
+    }
   }
 }
 

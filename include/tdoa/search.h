@@ -100,9 +100,10 @@ struct SearchOptions {
   // conditions on the receivers vary most over the cell (smear), among those at least a quarter
   // as wide as the widest (off: always the widest).
   bool smear = true;
-  // Default strategy, TDOA receiver side: discard a cell where two receivers' boxes are certainly
-  // closer than some signal's range difference between them allows, before any signal's test
-  // (certified; the bands imply it, so it saves time and decides nothing new; off to measure it).
+  // Default strategy: discard a cell where two searched points' boxes are certainly closer than
+  // some signal's range difference between them allows (with times of flight, TOA, also farther
+  // apart than two ranges to one point allow), before any signal's test (certified; the tests
+  // imply it, so it saves time and decides nothing new; off to measure it).
   bool pair_bounds = true;
   // Default strategy: search the boxes of clusters whose representative fails at eps again at 8
   // and 64 times finer widths (within a quarter of the search's nodes), so that clusters only a

@@ -49,7 +49,7 @@ bool certainly_apart(const ReceiverBox& a, const ReceiverBox& b, double distance
                          distance);
 }
 
-bool certainly_too_close(const BandProblem& problem, const ReceiverBox& a, const ReceiverBox& b, double time_a,
+bool certainly_too_close(const BandProblem& problem, const PlaneBox& a, const PlaneBox& b, double time_a,
                          double time_b) {
   CGAL::Protect_FPU_rounding<true> protect;
   const Interval c = speed_per_unit(problem);
@@ -59,6 +59,19 @@ bool certainly_too_close(const BandProblem& problem, const ReceiverBox& a, const
   const Interval fx = CGAL::max(Interval(a.x_hi) - b.x_lo, Interval(b.x_hi) - a.x_lo);
   const Interval fy = CGAL::max(Interval(a.y_hi) - b.y_lo, Interval(b.y_hi) - a.y_lo);
   return (fx * fx + fy * fy).sup() < (apart * apart).inf();
+}
+
+bool certainly_too_far(const BandProblem& problem, const PlaneBox& a, const PlaneBox& b, double time_a,
+                       double time_b) {
+  CGAL::Protect_FPU_rounding<true> protect;
+  const Interval c = speed_per_unit(problem);
+  const Interval within = c * (Interval(time_a) + Interval(time_b)) + Interval(2) * c * Interval(problem.eps);
+  // The nearest two points of the boxes are apart by the gaps between them along each axis.
+  const Interval gx = CGAL::max(CGAL::max(Interval(a.x_lo) - b.x_hi, Interval(b.x_lo) - a.x_hi), Interval(0));
+  const Interval gy = CGAL::max(CGAL::max(Interval(a.y_lo) - b.y_hi, Interval(b.y_lo) - a.y_hi), Interval(0));
+  const double most = within.sup();
+  if (most < 0) return true;  // no distance is negative
+  return (gx * gx + gy * gy).inf() > (Interval(most) * most).sup();
 }
 
 namespace {

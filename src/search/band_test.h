@@ -174,10 +174,14 @@ bool certainly_outside_extent(const ReceiverBox& box, double extent);
 bool certainly_apart(const ReceiverBox& a, const ReceiverBox& b, double distance);
 
 // Certified: true only if every point of box `a` is closer to every point of box `b` than
-// c |time_a - time_b| - 2 c eps: then no source explains two arrival times that far apart within
-// eps (a difference of distances from one source never exceeds the distance of the receivers).
-bool certainly_too_close(const BandProblem& problem, const ReceiverBox& a, const ReceiverBox& b, double time_a,
+// c |time_a - time_b| - 2 c eps: then no point explains two arrival times that far apart within
+// eps (a difference of distances from one point never exceeds the distance of the other two).
+bool certainly_too_close(const BandProblem& problem, const PlaneBox& a, const PlaneBox& b, double time_a,
                          double time_b);
+// Certified: true only if every point of box `a` is farther from every point of box `b` than
+// c (time_a + time_b) + 2 c eps: then no point is within those times of flight of both.
+bool certainly_too_far(const BandProblem& problem, const PlaneBox& a, const PlaneBox& b, double time_a,
+                       double time_b);
 
 // The tightest rigorous radius of a box around a centre (interval arithmetic, rounded up).
 double certified_radius(double x_lo, double x_hi, double y_lo, double y_hi, double cx, double cy);

@@ -1,6 +1,7 @@
 // The ring sides: the coordinates of one set of points (senders, or receivers for TOA data) are
 // searched in their own gauge, with the emission times for TDOA senders; every point of the
 // other set is tested on its own against its annuli (ring_test.h).
+#include "search/pair_bounds.h"
 #include "search/ring_test.h"
 #include "search/search_side.h"
 
@@ -36,7 +37,7 @@ class RingCellTest : public CellTest {
 //     (s.x2, s.x3, s.y3, ..., s.xm, s.ym, [a.x, a.y, w_j for each j the anchor missed]).
 class RingSide : public Side {
  public:
-  RingSide(const Instance& instance, double eps, double extent, double diameter, bool senders)
+  RingSide(const Instance& instance, double eps, double extent, double diameter, bool pair_bounds, bool senders)
       : senders_(senders), tdoa_(senders && instance.mode == Mode::kTdoa) {
     const int n = instance.num_receivers(), m = instance.num_signals();
     centres_ = senders ? m : n;
@@ -116,6 +117,8 @@ class RingSide : public Side {
       if (hi < lo) hi = lo;  // inconsistent with the extent: the rings will prove it
       w_lo_.push_back(lo), w_hi_.push_back(hi);
     }
+    // Times of flight bound the centres' distances (TDOA rings carry offsets, which vary per cell).
+    if (pair_bounds && !tdoa_) pair_bounds_ = make_ring_pair_bounds(rings_, centres_, c, eps);
   }
 
   int gauge_dims() const { return 2 * centres_ - 3; }
@@ -223,6 +226,7 @@ class RingSide : public Side {
 
   const RingProblem& problem() const { return problem_; }
   const std::vector<std::vector<Ring>>& rings() const { return rings_; }
+  const std::vector<PairBound>& pair_bounds() const { return pair_bounds_; }
 
  private:
   bool senders_, tdoa_;
@@ -234,6 +238,7 @@ class RingSide : public Side {
   std::vector<int> frees_;                // the free points (receivers or signals), in order
   std::vector<std::vector<Ring>> rings_;  // per free point
   std::vector<double> w_lo_, w_hi_;       // root intervals of the searched emission times
+  std::vector<PairBound> pair_bounds_;    // of the centres (TOA only)
 };
 
 RingCellTest::RingCellTest(const RingSide& side) : side_(side), tester_(side.problem()) {}
@@ -241,6 +246,7 @@ RingCellTest::RingCellTest(const RingSide& side) : side_(side), tester_(side.pro
 bool RingCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
   side_.centre_boxes(cell.lo, cell.hi, /*rigorous=*/false, &boxes_);
   if (side_.centre_outside_extent(boxes_)) return false;
+  if (pair_bounds_exclude(side_.problem(), side_.pair_bounds(), boxes_)) return false;
   bool enclosed = false;  // boxes_ recomputed rigorously for certificates
   for (std::size_t f = 0; f < side_.rings().size(); ++f) {
     const std::vector<Ring>& rings = side_.rings()[f];
@@ -338,12 +344,14 @@ Configuration RingSide::start(const Box& box) const {
 
 }  // namespace
 
-std::unique_ptr<Side> make_ring_sender_side(const Instance& instance, double eps, double extent, double diameter) {
-  return std::make_unique<RingSide>(instance, eps, extent, diameter, /*senders=*/true);
+std::unique_ptr<Side> make_ring_sender_side(const Instance& instance, double eps, double extent, double diameter,
+                                            bool pair_bounds) {
+  return std::make_unique<RingSide>(instance, eps, extent, diameter, pair_bounds, /*senders=*/true);
 }
 
-std::unique_ptr<Side> make_ring_receiver_side(const Instance& instance, double eps, double extent, double diameter) {
-  return std::make_unique<RingSide>(instance, eps, extent, diameter, /*senders=*/false);
+std::unique_ptr<Side> make_ring_receiver_side(const Instance& instance, double eps, double extent, double diameter,
+                                              bool pair_bounds) {
+  return std::make_unique<RingSide>(instance, eps, extent, diameter, pair_bounds, /*senders=*/false);
 }
 
 }  // namespace tdoa::search

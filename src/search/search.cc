@@ -71,8 +71,12 @@ double default_extent(const Instance& instance) {
 // The side that searches `side` (not kAuto): TDOA receivers by bands, everything else by rings.
 std::unique_ptr<search::Side> make_side(const Instance& instance, SearchSide side, double eps, double extent,
                                         const search::BandSideOptions& band = {}) {
-  if (side == SearchSide::kSenders) return search::make_ring_sender_side(instance, eps, extent, band.diameter);
-  if (instance.mode == Mode::kToa) return search::make_ring_receiver_side(instance, eps, extent, band.diameter);
+  if (side == SearchSide::kSenders) {
+    return search::make_ring_sender_side(instance, eps, extent, band.diameter, band.pair_bounds);
+  }
+  if (instance.mode == Mode::kToa) {
+    return search::make_ring_receiver_side(instance, eps, extent, band.diameter, band.pair_bounds);
+  }
   return search::make_band_receiver_side(instance, eps, extent, band);
 }
 

@@ -40,8 +40,8 @@ struct BandSideOptions {
   bool narrow = false;
   bool narrow_persistently = false;  // SearchOptions::narrowing, resolved (SearchResult::narrowed_persistently)
   bool smear = false;
-  // Prune a cell where two receivers' boxes are certainly closer than some signal's range
-  // difference between them allows (no source can make it larger than their distance).
+  // Prune a cell where two searched points' boxes are certainly closer (or, with times of flight,
+  // farther apart) than some entries' ranges allow (pair_bounds.h). The ring sides take it too.
   bool pair_bounds = false;
   // Every two points (receivers, sources) lie within this distance of each other, or any.
   double diameter = std::numeric_limits<double>::infinity();
@@ -54,11 +54,14 @@ std::unique_ptr<Side> make_band_receiver_side(const Instance& instance, double e
 // Ring sides: the searched points' coordinates (and, for TDOA senders, the emission times) are
 // searched; every other point is tested on its own against annuli. Senders: TDOA or TOA;
 // receivers: TOA only (TDOA receivers use the band side).
-// With a diameter, every point is also within it of every other.
+// With a diameter, every point is also within it of every other; with `pair_bounds`, times of
+// flight bound the distances of the searched points (pair_bounds.h; TOA only).
 std::unique_ptr<Side> make_ring_sender_side(const Instance& instance, double eps, double extent,
-                                            double diameter = std::numeric_limits<double>::infinity());
+                                            double diameter = std::numeric_limits<double>::infinity(),
+                                            bool pair_bounds = false);
 std::unique_ptr<Side> make_ring_receiver_side(const Instance& instance, double eps, double extent,
-                                              double diameter = std::numeric_limits<double>::infinity());
+                                              double diameter = std::numeric_limits<double>::infinity(),
+                                              bool pair_bounds = false);
 
 // The gauge coordinates (p2.x, p3.x, p3.y, p4.x, ...) of planar points given in any frame, after
 // moving point 1 to the origin, point 2 onto the positive x-axis and point 3 into the upper half
