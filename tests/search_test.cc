@@ -621,32 +621,38 @@ TEST(BandTest, OutsideTheExtentOnlyWhenCertain) {
   EXPECT_TRUE(certainly_outside_extent(box(-3.0, -2.0, 2.0, 3.0), 2));
 }
 
-// Two receiver boxes are pruned as closer than a signal's range difference between them only when
-// certainly so: a tie (the boxes' farthest points exactly that far apart) is kept, in any unit.
+// Two boxes are pruned as closer than a range difference between them only when certainly so: a
+// tie (the boxes' farthest points exactly that far apart) is kept, in any unit; the later time
+// comes first, and offsets (the centres' emission times on a ring side) shift the bound.
 TEST(PairBounds, TooCloseOnlyWhenCertain) {
   auto box = [](double x_lo, double x_hi, double y_lo, double y_hi) { return search::PlaneBox{x_lo, x_hi, y_lo, y_hi}; };
   BandProblem problem;  // speed 1, seconds
   const search::PlaneBox origin = box(0, 0, 0, 0);
-  EXPECT_FALSE(search::certainly_too_close(problem, origin, box(0.5, 0.5, 0, 0), 0, 0.5));  // exactly 0.5: kept
+  EXPECT_FALSE(search::certainly_too_close(problem, origin, box(0.5, 0.5, 0, 0), 0.5, 0));  // exactly 0.5: kept
   EXPECT_FALSE(search::certainly_too_close(problem, box(0.5, 0.5, 0, 0), origin, 0.5, 0));
-  EXPECT_TRUE(search::certainly_too_close(problem, origin, box(std::nextafter(0.5, 0.0), 0.5 - 1e-16, 0, 0), 0, 0.5));
+  EXPECT_FALSE(search::certainly_too_close(problem, origin, box(0.1, 0.1, 0, 0), 0, 0.5));  // the earlier first: no bound
+  EXPECT_TRUE(search::certainly_too_close(problem, origin, box(std::nextafter(0.5, 0.0), 0.5 - 1e-16, 0, 0), 0.5, 0));
   EXPECT_TRUE(search::certainly_too_close(problem, origin, box(0.2, 0.3, -0.3, 0.3), 0.75, 0.25));  // corners 0.42 away
   EXPECT_FALSE(search::certainly_too_close(problem, origin, box(0.2, 0.3, -0.4, 0.4), 0.75, 0.25));  // 0.3^2 + 0.4^2 = 0.5^2
   EXPECT_FALSE(search::certainly_too_close(problem, box(-0.1, 0, 0, 0), box(0, 0.4, 0, 0), 0.5, 0));  // 0.5 across both
+  // Offsets: 0.5 - w_a_hi + w_b_lo.
+  EXPECT_FALSE(search::certainly_too_close(problem, origin, box(0.3, 0.3, 0, 0), 0.5, 0, 0.25, 0.05));  // 0.3: kept
+  EXPECT_TRUE(search::certainly_too_close(problem, origin, box(0.29, 0.29, 0, 0), 0.5, 0, 0.25, 0.05));
   // The tolerance of both entries: 0.5 - 2 eps.
   problem.eps = 0.01;
-  EXPECT_FALSE(search::certainly_too_close(problem, origin, box(0.48, 0.48, 0, 0), 0, 0.5));
-  EXPECT_TRUE(search::certainly_too_close(problem, origin, box(0.479, 0.479, 0, 0), 0, 0.5));
+  EXPECT_FALSE(search::certainly_too_close(problem, origin, box(0.48, 0.48, 0, 0), 0.5, 0));
+  EXPECT_TRUE(search::certainly_too_close(problem, origin, box(0.479, 0.479, 0, 0), 0.5, 0));
   // Milliseconds at 343 m/s: 1 ms is 0.343 m, which no double is; 0.343 +- 1e-15 is decided, 0.343 kept.
   problem.eps = 0;
   problem.speed = 343, problem.time_unit = TimeUnit::kMilliseconds;
-  EXPECT_TRUE(search::certainly_too_close(problem, origin, box(0.343 - 1e-15, 0.343 - 1e-15, 0, 0), 0, 1));
-  EXPECT_FALSE(search::certainly_too_close(problem, origin, box(0.343 + 1e-15, 0.343 + 1e-15, 0, 0), 0, 1));
+  EXPECT_TRUE(search::certainly_too_close(problem, origin, box(0.343 - 1e-15, 0.343 - 1e-15, 0, 0), 1, 0));
+  EXPECT_FALSE(search::certainly_too_close(problem, origin, box(0.343 + 1e-15, 0.343 + 1e-15, 0, 0), 1, 0));
 }
 
-// Each pair's bound comes from the signal both heard whose times differ most, never from one that
-// either missed; the truth satisfies every bound, and boxes around it are never excluded, while
-// shrinking two receivers towards each other below their bound is.
+// Each pair's bounds come from the signals both heard whose times differ most either way, never
+// from one that either missed (no upper bound: the emission times are unknown); the truth
+// satisfies every bound, and boxes around it are never excluded, while moving two receivers
+// towards each other below their bound is.
 TEST(PairBounds, TheTruthSatisfiesThemAndPairsTooCloseAreExcluded) {
   SimulationOptions options;
   options.signals = 12;
@@ -661,20 +667,23 @@ TEST(PairBounds, TheTruthSatisfiesThemAndPairsTooCloseAreExcluded) {
   }
   const double removed = std::abs(instance.times(0, widest) - instance.times(1, widest));
   instance.times(1, widest) = std::nan("");
-  const std::vector<search::PairBound> bounds = search::make_pair_bounds(instance, eps);
+  const std::vector<search::PairBound> bounds = search::make_pair_bounds(instance);
   ASSERT_EQ(bounds.size(), 6u);
   const Eigen::MatrixXd& m = simulation.truth.receivers;
   for (const search::PairBound& bound : bounds) {
-    double most = 0;
+    double a_later = -1e300, b_later = -1e300;
     for (int j = 0; j < instance.num_signals(); ++j) {
       if (!instance.heard(bound.a, j) || !instance.heard(bound.b, j)) continue;
-      most = std::max(most, std::abs(instance.times(bound.a, j) - instance.times(bound.b, j)));
+      a_later = std::max(a_later, instance.times(bound.a, j) - instance.times(bound.b, j));
+      b_later = std::max(b_later, instance.times(bound.b, j) - instance.times(bound.a, j));
     }
-    EXPECT_EQ(std::abs(bound.time_a - bound.time_b), most) << bound.a << ", " << bound.b;
-    EXPECT_NEAR(bound.apart, most - 2 * eps, 1e-15);
-    EXPECT_LE(bound.apart, (m.col(bound.a) - m.col(bound.b)).norm());  // exact data: the truth meets it
+    EXPECT_EQ(bound.a_later.a - bound.a_later.b, a_later) << bound.a << ", " << bound.b;
+    EXPECT_EQ(bound.b_later.b - bound.b_later.a, b_later) << bound.a << ", " << bound.b;
+    EXPECT_TRUE(std::isnan(bound.nearest.a));
+    const double distance = (m.col(bound.a) - m.col(bound.b)).norm();
+    EXPECT_LE(std::max(a_later, b_later) - 2 * eps, distance);  // exact data: the truth meets them
     if (bound.a == 0 && bound.b == 1) {
-      EXPECT_LT(std::abs(bound.time_a - bound.time_b), removed);
+      EXPECT_LT(std::max(a_later, b_later), removed);
     }
   }
   BandProblem problem;
@@ -682,14 +691,16 @@ TEST(PairBounds, TheTruthSatisfiesThemAndPairsTooCloseAreExcluded) {
   std::vector<ReceiverBox> boxes;
   for (int i = 0; i < instance.num_receivers(); ++i) boxes.push_back(point_box(m(0, i), m(1, i), 1e-3));
   EXPECT_FALSE(search::pair_bounds_exclude(problem, bounds, boxes));
-  // Receiver 3 moved onto receiver 2, whose bound with it is positive (a signal's times differ).
+  // Receiver 3 moved onto receiver 2, closer than their bound (some signal's times differ).
   const search::PairBound* pair23 = nullptr;
   for (const search::PairBound& bound : bounds) {
     if (bound.a == 2 && bound.b == 3) pair23 = &bound;
   }
   ASSERT_NE(pair23, nullptr);
-  ASSERT_GT(pair23->apart, 0.01);
-  boxes[3] = point_box(m(0, 2) + 0.5 * pair23->apart, m(1, 2), 1e-3);
+  const double apart =
+      std::max(pair23->a_later.a - pair23->a_later.b, pair23->b_later.b - pair23->b_later.a) - 2 * eps;
+  ASSERT_GT(apart, 0.01);
+  boxes[3] = point_box(m(0, 2) + 0.5 * apart, m(1, 2), 1e-3);
   EXPECT_TRUE(search::pair_bounds_exclude(problem, bounds, boxes));
   EXPECT_FALSE(search::pair_bounds_exclude(problem, {}, boxes));
 }

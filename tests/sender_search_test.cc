@@ -349,37 +349,50 @@ TEST(SenderSearch, ToaAlwaysEnclosesTheTruth) {
   }
 }
 
-// Times of flight bound two centres' distance above by the sum of one free point's two ranges
-// (plus 2 c eps) and below by their difference; a cell is discarded only when certainly outside.
-TEST(PairBounds, TimesOfFlightBoundTheCentresBothWays) {
+// Rings bound two centres' distance above by the sum of one free point's two ranges (plus 2 c eps,
+// less the centres' offsets) and below by their difference; a cell is discarded only when
+// certainly outside.
+TEST(PairBounds, RingsBoundTheCentresBothWays) {
   search::BandProblem problem;  // speed 1, seconds
   const search::PlaneBox origin{0, 0, 0, 0};
   EXPECT_FALSE(search::certainly_too_far(problem, origin, {1.5, 2, 0, 0}, 1, 0.5));  // exactly 1.5: kept
   EXPECT_TRUE(search::certainly_too_far(problem, origin, {1.5 + 1e-15, 2, 0, 0}, 1, 0.5));
   EXPECT_FALSE(search::certainly_too_far(problem, {-1, 0, -1, 0}, {0.9, 2, 0.9, 2}, 1, 0.5));  // 0.9 sqrt 2 < 1.5
   EXPECT_TRUE(search::certainly_too_far(problem, {-1, 0, -1, 0}, {1.1, 2, 1.1, 2}, 1, 0.5));   // 1.1 sqrt 2 > 1.5
+  EXPECT_FALSE(search::certainly_too_far(problem, origin, {1.2, 2, 0, 0}, 1, 0.5, 0.2, 0.1));  // 1.5 - 0.3: kept
+  EXPECT_TRUE(search::certainly_too_far(problem, origin, {1.21, 2, 0, 0}, 1, 0.5, 0.2, 0.1));
+  EXPECT_TRUE(search::certainly_too_far(problem, origin, {0, 0, 0, 0}, 0.1, 0.1, 0.5, 0));  // a negative bound
   problem.eps = 0.01;
-  EXPECT_FALSE(search::certainly_too_far(problem, origin, {1.51, 2, 0, 0}, 1, 0.5));  // 1.5 + 2 eps
+  EXPECT_FALSE(search::certainly_too_far(problem, origin, {1.52, 2, 0, 0}, 1, 0.5));  // 1.5 + 2 eps
   EXPECT_TRUE(search::certainly_too_far(problem, origin, {1.521, 2, 0, 0}, 1, 0.5));
 
   // Free point 0 hears centres 0, 1, 2; free point 1 hears 0 and 2, and an extent ring (ignored).
   const std::vector<std::vector<Ring>> rings = {{{0, 1.0}, {1, 0.25}, {2, 0.5}},
                                                 {{0, 0.75}, {2, 0.8}, {1, 0.0, true, 2.0}}};
-  problem.eps = 0;
-  const std::vector<search::PairBound> bounds = search::make_ring_pair_bounds(rings, 3, 1.0, 0.0);
+  const std::vector<search::PairBound> bounds = search::make_ring_pair_bounds(rings, 3);
   ASSERT_EQ(bounds.size(), 3u);
-  EXPECT_DOUBLE_EQ(bounds[0].apart, 0.75);   // centres 0, 1: |1 - 0.25|
-  EXPECT_DOUBLE_EQ(bounds[0].within, 1.25);  // 1 + 0.25
-  EXPECT_DOUBLE_EQ(bounds[1].apart, 0.5);    // centres 0, 2: |1 - 0.5| beats |0.75 - 0.8|
-  EXPECT_DOUBLE_EQ(bounds[1].within, 1.5);   // 1 + 0.5 beats 0.75 + 0.8
-  EXPECT_DOUBLE_EQ(bounds[2].apart, 0.25);   // centres 1, 2: free point 0 only
-  EXPECT_DOUBLE_EQ(bounds[2].within, 0.75);
+  EXPECT_EQ(bounds[0].a_later.a, 1.0);   // centres 0, 1: t_0 - t_1 = 0.75 ...
+  EXPECT_EQ(bounds[0].b_later.b, 0.25);  // ... the only entry either way
+  EXPECT_EQ(bounds[0].nearest.a + bounds[0].nearest.b, 1.25);
+  EXPECT_EQ(bounds[1].a_later.a - bounds[1].a_later.b, 0.5);    // centres 0, 2: 1 - 0.5 ...
+  EXPECT_EQ(bounds[1].b_later.b - bounds[1].b_later.a, 0.8 - 0.75);  // ... and 0.8 - 0.75 the other way
+  EXPECT_EQ(bounds[1].nearest.a + bounds[1].nearest.b, 1.5);          // 1 + 0.5 beats 0.75 + 0.8
+  EXPECT_EQ(bounds[2].b_later.b - bounds[2].b_later.a, 0.25);         // centres 1, 2: free point 0 only
+  problem.eps = 0;
+  const auto rigorous_of = [](const std::vector<PointBox>& boxes) {
+    return [&boxes]() -> const std::vector<PointBox>& { return boxes; };
+  };
   std::vector<PointBox> boxes = {box_around(0, 0, 0), box_around(1, 0, 0.1), box_around(0.9, 0.5, 0.1)};
-  EXPECT_FALSE(search::pair_bounds_exclude(problem, bounds, boxes));
+  EXPECT_FALSE(search::pair_bounds_exclude(problem, bounds, boxes, rigorous_of(boxes)));
   boxes[1] = box_around(0.3, 0, 0.1);  // closer than 0.75 to centre 0
-  EXPECT_TRUE(search::pair_bounds_exclude(problem, bounds, boxes));
+  EXPECT_TRUE(search::pair_bounds_exclude(problem, bounds, boxes, rigorous_of(boxes)));
   boxes[1] = box_around(1, 0, 0.1), boxes[2] = box_around(1.7, 0, 0.1);  // farther than 1.5 from centre 0
-  EXPECT_TRUE(search::pair_bounds_exclude(problem, bounds, boxes));
+  EXPECT_TRUE(search::pair_bounds_exclude(problem, bounds, boxes, rigorous_of(boxes)));
+  // Offsets shrink the upper bound (centre 2's emission time 0.3 later: 1.2) and move the lower.
+  boxes[2] = box_around(1.25, 0, 0.01, 0.3, 0.3);
+  EXPECT_TRUE(search::pair_bounds_exclude(problem, bounds, boxes, rigorous_of(boxes)));
+  boxes[2] = box_around(1.15, 0, 0.01, 0.3, 0.3);
+  EXPECT_FALSE(search::pair_bounds_exclude(problem, bounds, boxes, rigorous_of(boxes)));
 }
 
 // On both TOA sides the pair bounds change no verdict: the same nodes, the same boxes.

@@ -50,10 +50,11 @@ bool certainly_apart(const ReceiverBox& a, const ReceiverBox& b, double distance
 }
 
 bool certainly_too_close(const BandProblem& problem, const PlaneBox& a, const PlaneBox& b, double time_a,
-                         double time_b) {
+                         double time_b, double w_a_hi, double w_b_lo) {
   CGAL::Protect_FPU_rounding<true> protect;
   const Interval c = speed_per_unit(problem);
-  const Interval apart = c * CGAL::abs(Interval(time_a) - Interval(time_b)) - Interval(2) * c * Interval(problem.eps);
+  const Interval apart = c * (Interval(time_a) - Interval(time_b)) - Interval(2) * c * Interval(problem.eps) -
+                         Interval(w_a_hi) + Interval(w_b_lo);
   if (!(apart.inf() > 0)) return false;
   // The farthest two points of the boxes are corners: their offsets along each axis.
   const Interval fx = CGAL::max(Interval(a.x_hi) - b.x_lo, Interval(b.x_hi) - a.x_lo);
@@ -62,10 +63,11 @@ bool certainly_too_close(const BandProblem& problem, const PlaneBox& a, const Pl
 }
 
 bool certainly_too_far(const BandProblem& problem, const PlaneBox& a, const PlaneBox& b, double time_a,
-                       double time_b) {
+                       double time_b, double w_a_lo, double w_b_lo) {
   CGAL::Protect_FPU_rounding<true> protect;
   const Interval c = speed_per_unit(problem);
-  const Interval within = c * (Interval(time_a) + Interval(time_b)) + Interval(2) * c * Interval(problem.eps);
+  const Interval within = c * (Interval(time_a) + Interval(time_b)) + Interval(2) * c * Interval(problem.eps) -
+                          Interval(w_a_lo) - Interval(w_b_lo);
   // The nearest two points of the boxes are apart by the gaps between them along each axis.
   const Interval gx = CGAL::max(CGAL::max(Interval(a.x_lo) - b.x_hi, Interval(b.x_lo) - a.x_hi), Interval(0));
   const Interval gy = CGAL::max(CGAL::max(Interval(a.y_lo) - b.y_hi, Interval(b.y_lo) - a.y_hi), Interval(0));

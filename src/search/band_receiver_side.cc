@@ -88,7 +88,7 @@ class BandReceiverSide : public Side {
       }
       signals_.push_back(std::move(signal));
     }
-    if (options.pair_bounds) pair_bounds_ = make_pair_bounds(instance, eps);
+    if (options.pair_bounds) pair_bounds_ = make_pair_bounds(instance);
   }
 
   Cell root() const override {

@@ -174,14 +174,16 @@ bool certainly_outside_extent(const ReceiverBox& box, double extent);
 bool certainly_apart(const ReceiverBox& a, const ReceiverBox& b, double distance);
 
 // Certified: true only if every point of box `a` is closer to every point of box `b` than
-// c |time_a - time_b| - 2 c eps: then no point explains two arrival times that far apart within
-// eps (a difference of distances from one point never exceeds the distance of the other two).
+// c (time_a - time_b) - 2 c eps - w_a_hi + w_b_lo: then no point has distances to them in
+// [c t - c eps - w, c t + c eps - w] with w_a <= w_a_hi and w_b >= w_b_lo (a difference of one
+// point's distances to two others never exceeds their distance). Offsets 0: one signal's two
+// arrival times, whose common emission time cancels.
 bool certainly_too_close(const BandProblem& problem, const PlaneBox& a, const PlaneBox& b, double time_a,
-                         double time_b);
+                         double time_b, double w_a_hi = 0, double w_b_lo = 0);
 // Certified: true only if every point of box `a` is farther from every point of box `b` than
-// c (time_a + time_b) + 2 c eps: then no point is within those times of flight of both.
+// c (time_a + time_b) + 2 c eps - w_a_lo - w_b_lo: then no point is within those ranges of both.
 bool certainly_too_far(const BandProblem& problem, const PlaneBox& a, const PlaneBox& b, double time_a,
-                       double time_b);
+                       double time_b, double w_a_lo = 0, double w_b_lo = 0);
 
 // The tightest rigorous radius of a box around a centre (interval arithmetic, rounded up).
 double certified_radius(double x_lo, double x_hi, double y_lo, double y_hi, double cx, double cy);

@@ -8,34 +8,53 @@ namespace {
 
 PlaneBox plane_box(const ReceiverBox& box) { return {box.x_lo, box.x_hi, box.y_lo, box.y_hi}; }
 PlaneBox plane_box(const PointBox& box) { return {box.x_lo, box.x_hi, box.y_lo, box.y_hi}; }
+double w_lo(const ReceiverBox&) { return 0; }
+double w_hi(const ReceiverBox&) { return 0; }
+double w_lo(const PointBox& box) { return box.w_lo; }
+double w_hi(const PointBox& box) { return box.w_hi; }
 
-// Widens `bound` by the entries (time_a, time_b) of one signal or free point.
-void add_entries(double c, double eps, double time_a, double time_b, bool times_of_flight, PairBound* bound) {
-  const double apart = c * std::abs(time_a - time_b) - 2 * c * eps;
-  if (apart > bound->apart) bound->apart = apart, bound->time_a = time_a, bound->time_b = time_b;
-  if (!times_of_flight) return;
-  const double within = c * (time_a + time_b) + 2 * c * eps;
-  if (within < bound->within) bound->within = within, bound->sum_a = time_a, bound->sum_b = time_b;
+// Widens `bound` by one signal's or free point's entries (time_a, time_b).
+void add_entries(double time_a, double time_b, bool upper, PairBound* bound) {
+  TimePair& a_later = bound->a_later;
+  if (std::isnan(a_later.a) || time_a - time_b > a_later.a - a_later.b) a_later = {time_a, time_b};
+  TimePair& b_later = bound->b_later;
+  if (std::isnan(b_later.a) || time_b - time_a > b_later.b - b_later.a) b_later = {time_a, time_b};
+  TimePair& nearest = bound->nearest;
+  if (upper && (std::isnan(nearest.a) || time_a + time_b < nearest.a + nearest.b)) nearest = {time_a, time_b};
 }
 
-bool binds(const PairBound& bound) { return bound.apart > 0 || bound.within < std::numeric_limits<double>::infinity(); }
-
-template <class Box>
-bool exclude(const BandProblem& problem, const std::vector<PairBound>& bounds, const std::vector<Box>& boxes) {
+template <class Box, class Rigorous>
+bool exclude(const BandProblem& problem, const std::vector<PairBound>& bounds, const std::vector<Box>& boxes,
+             const Rigorous& rigorous) {
+  const double c = problem.speed_per_unit, tau = 2 * c * problem.eps;
   for (const PairBound& bound : bounds) {
-    const PlaneBox a = plane_box(boxes[static_cast<std::size_t>(bound.a)]);
-    const PlaneBox b = plane_box(boxes[static_cast<std::size_t>(bound.b)]);
+    const Box& box_a = boxes[static_cast<std::size_t>(bound.a)];
+    const Box& box_b = boxes[static_cast<std::size_t>(bound.b)];
+    const PlaneBox a = plane_box(box_a), b = plane_box(box_b);
     // The farthest two points of the boxes are corners, the nearest are apart by the gaps.
     const double fx = std::max(a.x_hi - b.x_lo, b.x_hi - a.x_lo), fy = std::max(a.y_hi - b.y_lo, b.y_hi - a.y_lo);
-    if (fx * fx + fy * fy < bound.apart * bound.apart &&
-        certainly_too_close(problem, a, b, bound.time_a, bound.time_b)) {
-      return true;
-    }
+    const double far2 = fx * fx + fy * fy;
+    auto too_close = [&](const TimePair& t, const Box& first, const Box& second, bool a_first) {
+      if (std::isnan(t.a)) return false;
+      const double t_first = a_first ? t.a : t.b, t_second = a_first ? t.b : t.a;
+      const double apart = c * (t_first - t_second) - tau - w_hi(first) + w_lo(second);
+      if (!(apart > 0 && far2 < apart * apart)) return false;
+      const auto& sure = rigorous();
+      const std::size_t i = static_cast<std::size_t>(a_first ? bound.a : bound.b);
+      const std::size_t k = static_cast<std::size_t>(a_first ? bound.b : bound.a);
+      return certainly_too_close(problem, a, b, t_first, t_second, w_hi(sure[i]), w_lo(sure[k]));
+    };
+    if (too_close(bound.a_later, box_a, box_b, true) || too_close(bound.b_later, box_b, box_a, false)) return true;
+    if (std::isnan(bound.nearest.a)) continue;
+    const double within = c * (bound.nearest.a + bound.nearest.b) + tau - w_lo(box_a) - w_lo(box_b);
     const double gx = std::max({a.x_lo - b.x_hi, b.x_lo - a.x_hi, 0.0});
     const double gy = std::max({a.y_lo - b.y_hi, b.y_lo - a.y_hi, 0.0});
-    if (gx * gx + gy * gy > bound.within * bound.within &&
-        certainly_too_far(problem, a, b, bound.sum_a, bound.sum_b)) {
-      return true;
+    if (gx * gx + gy * gy > std::max(within, 0.0) * std::max(within, 0.0)) {
+      const auto& sure = rigorous();
+      if (certainly_too_far(problem, a, b, bound.nearest.a, bound.nearest.b,
+                            w_lo(sure[static_cast<std::size_t>(bound.a)]), w_lo(sure[static_cast<std::size_t>(bound.b)]))) {
+        return true;
+      }
     }
   }
   return false;
@@ -43,8 +62,7 @@ bool exclude(const BandProblem& problem, const std::vector<PairBound>& bounds, c
 
 }  // namespace
 
-std::vector<PairBound> make_pair_bounds(const Instance& instance, double eps) {
-  const double c = instance.speed_per_time_unit();
+std::vector<PairBound> make_pair_bounds(const Instance& instance) {
   std::vector<PairBound> bounds;
   for (int a = 0; a < instance.num_receivers(); ++a) {
     for (int b = a + 1; b < instance.num_receivers(); ++b) {
@@ -52,18 +70,16 @@ std::vector<PairBound> make_pair_bounds(const Instance& instance, double eps) {
       bound.a = a, bound.b = b;
       for (int j = 0; j < instance.num_signals(); ++j) {
         if (!instance.heard(a, j) || !instance.heard(b, j)) continue;
-        add_entries(c, eps, instance.times(a, j), instance.times(b, j), /*times_of_flight=*/false, &bound);
+        add_entries(instance.times(a, j), instance.times(b, j), /*upper=*/false, &bound);
       }
-      if (binds(bound)) bounds.push_back(bound);
+      if (!std::isnan(bound.a_later.a)) bounds.push_back(bound);
     }
   }
   return bounds;
 }
 
-std::vector<PairBound> make_ring_pair_bounds(const std::vector<std::vector<Ring>>& rings, int centres,
-                                             double speed_per_unit, double eps) {
+std::vector<PairBound> make_ring_pair_bounds(const std::vector<std::vector<Ring>>& rings, int centres) {
   std::vector<PairBound> bounds;
-  std::vector<double> times(static_cast<std::size_t>(centres));
   for (int a = 0; a < centres; ++a) {
     for (int b = a + 1; b < centres; ++b) {
       PairBound bound;
@@ -76,9 +92,9 @@ std::vector<PairBound> make_ring_pair_bounds(const std::vector<std::vector<Ring>
           if (ring.point == b) time_b = ring.time;
         }
         if (std::isnan(time_a) || std::isnan(time_b)) continue;
-        add_entries(speed_per_unit, eps, time_a, time_b, /*times_of_flight=*/true, &bound);
+        add_entries(time_a, time_b, /*upper=*/true, &bound);
       }
-      if (binds(bound)) bounds.push_back(bound);
+      if (!std::isnan(bound.a_later.a)) bounds.push_back(bound);
     }
   }
   return bounds;
@@ -86,12 +102,13 @@ std::vector<PairBound> make_ring_pair_bounds(const std::vector<std::vector<Ring>
 
 bool pair_bounds_exclude(const BandProblem& problem, const std::vector<PairBound>& bounds,
                          const std::vector<ReceiverBox>& boxes) {
-  return exclude(problem, bounds, boxes);
+  return exclude(problem, bounds, boxes, [&boxes]() -> const std::vector<ReceiverBox>& { return boxes; });
 }
 
 bool pair_bounds_exclude(const BandProblem& problem, const std::vector<PairBound>& bounds,
-                         const std::vector<PointBox>& boxes) {
-  return exclude(problem, bounds, boxes);
+                         const std::vector<PointBox>& boxes,
+                         const std::function<const std::vector<PointBox>&()>& rigorous) {
+  return exclude(problem, bounds, boxes, rigorous);
 }
 
 }  // namespace tdoa::search

@@ -117,8 +117,7 @@ class RingSide : public Side {
       if (hi < lo) hi = lo;  // inconsistent with the extent: the rings will prove it
       w_lo_.push_back(lo), w_hi_.push_back(hi);
     }
-    // Times of flight bound the centres' distances (TDOA rings carry offsets, which vary per cell).
-    if (pair_bounds && !tdoa_) pair_bounds_ = make_ring_pair_bounds(rings_, centres_, c, eps);
+    if (pair_bounds) pair_bounds_ = make_ring_pair_bounds(rings_, centres_);
   }
 
   int gauge_dims() const { return 2 * centres_ - 3; }
@@ -238,7 +237,7 @@ class RingSide : public Side {
   std::vector<int> frees_;                // the free points (receivers or signals), in order
   std::vector<std::vector<Ring>> rings_;  // per free point
   std::vector<double> w_lo_, w_hi_;       // root intervals of the searched emission times
-  std::vector<PairBound> pair_bounds_;    // of the centres (TOA only)
+  std::vector<PairBound> pair_bounds_;    // of the centres
 };
 
 RingCellTest::RingCellTest(const RingSide& side) : side_(side), tester_(side.problem()) {}
@@ -246,14 +245,17 @@ RingCellTest::RingCellTest(const RingSide& side) : side_(side), tester_(side.pro
 bool RingCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
   side_.centre_boxes(cell.lo, cell.hi, /*rigorous=*/false, &boxes_);
   if (side_.centre_outside_extent(boxes_)) return false;
-  if (pair_bounds_exclude(side_.problem(), side_.pair_bounds(), boxes_)) return false;
   bool enclosed = false;  // boxes_ recomputed rigorously for certificates
+  const auto rigorous = [&]() -> const std::vector<PointBox>& {
+    if (!enclosed) side_.centre_boxes(cell.lo, cell.hi, /*rigorous=*/true, &rigorous_), enclosed = true;
+    return rigorous_;
+  };
+  if (pair_bounds_exclude(side_.problem(), side_.pair_bounds(), boxes_, rigorous)) return false;
   for (std::size_t f = 0; f < side_.rings().size(); ++f) {
     const std::vector<Ring>& rings = side_.rings()[f];
     double* witness = &cell.witness[2 * f];
     if (tester_.test(rings, boxes_, witness, witness + 1) != Verdict::kEmpty) continue;
-    if (!enclosed) side_.centre_boxes(cell.lo, cell.hi, /*rigorous=*/true, &rigorous_), enclosed = true;
-    if (tester_.certify_last_empty(rings, rigorous_)) return false;
+    if (tester_.certify_last_empty(rings, rigorous())) return false;
     ++*uncertified;
   }
   return true;

@@ -40,7 +40,7 @@ struct BandSideOptions {
   bool narrow = false;
   bool narrow_persistently = false;  // SearchOptions::narrowing, resolved (SearchResult::narrowed_persistently)
   bool smear = false;
-  // Prune a cell where two searched points' boxes are certainly closer (or, with times of flight,
+  // Prune a cell where two searched points' boxes are certainly closer (or, on the ring sides,
   // farther apart) than some entries' ranges allow (pair_bounds.h). The ring sides take it too.
   bool pair_bounds = false;
   // Every two points (receivers, sources) lie within this distance of each other, or any.
@@ -54,8 +54,8 @@ std::unique_ptr<Side> make_band_receiver_side(const Instance& instance, double e
 // Ring sides: the searched points' coordinates (and, for TDOA senders, the emission times) are
 // searched; every other point is tested on its own against annuli. Senders: TDOA or TOA;
 // receivers: TOA only (TDOA receivers use the band side).
-// With a diameter, every point is also within it of every other; with `pair_bounds`, times of
-// flight bound the distances of the searched points (pair_bounds.h; TOA only).
+// With a diameter, every point is also within it of every other; with `pair_bounds`, the rings
+// bound the distances of the searched points (pair_bounds.h).
 std::unique_ptr<Side> make_ring_sender_side(const Instance& instance, double eps, double extent,
                                             double diameter = std::numeric_limits<double>::infinity(),
                                             bool pair_bounds = false);
