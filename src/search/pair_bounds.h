@@ -17,7 +17,7 @@
 
 #include <tdoa/instance.h>
 
-#include <functional>
+#include <algorithm>
 #include <limits>
 #include <vector>
 
@@ -45,12 +45,57 @@ std::vector<PairBound> make_ring_pair_bounds(const std::vector<std::vector<Ring>
 
 // Certified: true only if some pair's boxes are certainly closer than a lower bound or farther
 // apart than the upper one. The check runs in double; certainly_too_close and certainly_too_far
-// (band_test.h) confirm it in intervals. Receiver boxes carry no offsets; point boxes do, and
-// `rigorous()` gives them with rigorously enclosed offsets for the certificate.
-bool pair_bounds_exclude(const BandProblem& problem, const std::vector<PairBound>& bounds,
-                         const std::vector<ReceiverBox>& boxes);
-bool pair_bounds_exclude(const BandProblem& problem, const std::vector<PairBound>& bounds,
-                         const std::vector<PointBox>& boxes,
-                         const std::function<const std::vector<PointBox>&()>& rigorous);
+// (band_test.h) confirm it in intervals, with the boxes `rigorous()` returns when first asked
+// (point boxes with their offsets enclosed rigorously; receiver boxes carry no offsets).
+template <class Box, class Rigorous>
+bool pair_bounds_exclude(const BandProblem& problem, const std::vector<PairBound>& bounds, const std::vector<Box>& boxes,
+                         const Rigorous& rigorous);
+inline bool pair_bounds_exclude(const BandProblem& problem, const std::vector<PairBound>& bounds,
+                                const std::vector<ReceiverBox>& boxes) {
+  return pair_bounds_exclude(problem, bounds, boxes, [&boxes]() -> const std::vector<ReceiverBox>& { return boxes; });
+}
+
+namespace pair_bounds_detail {
+inline PlaneBox plane_box(const ReceiverBox& box) { return {box.x_lo, box.x_hi, box.y_lo, box.y_hi}; }
+inline PlaneBox plane_box(const PointBox& box) { return {box.x_lo, box.x_hi, box.y_lo, box.y_hi}; }
+inline double w_lo(const ReceiverBox&) { return 0; }
+inline double w_hi(const ReceiverBox&) { return 0; }
+inline double w_lo(const PointBox& box) { return box.w_lo; }
+inline double w_hi(const PointBox& box) { return box.w_hi; }
+}  // namespace pair_bounds_detail
+
+template <class Box, class Rigorous>
+bool pair_bounds_exclude(const BandProblem& problem, const std::vector<PairBound>& bounds, const std::vector<Box>& boxes,
+                         const Rigorous& rigorous) {
+  using pair_bounds_detail::plane_box, pair_bounds_detail::w_lo, pair_bounds_detail::w_hi;
+  const double c = problem.speed_per_unit, tau = 2 * c * problem.eps;
+  for (const PairBound& bound : bounds) {
+    const auto ua = static_cast<std::size_t>(bound.a), ub = static_cast<std::size_t>(bound.b);
+    const PlaneBox a = plane_box(boxes[ua]), b = plane_box(boxes[ub]);
+    // The farthest two points of the boxes are corners, the nearest are apart by the gaps.
+    const double fx = std::max(a.x_hi - b.x_lo, b.x_hi - a.x_lo), fy = std::max(a.y_hi - b.y_lo, b.y_hi - a.y_lo);
+    const double far2 = fx * fx + fy * fy;
+    // The lower bound with `later` (index into boxes) heard after `earlier`.
+    const auto too_close = [&](double t_later, double t_earlier, std::size_t later, std::size_t earlier) {
+      const double apart = c * (t_later - t_earlier) - tau - w_hi(boxes[later]) + w_lo(boxes[earlier]);
+      if (!(apart > 0 && far2 < apart * apart)) return false;  // false for NaN (no entries)
+      const auto& sure = rigorous();
+      return certainly_too_close(problem, a, b, t_later, t_earlier, w_hi(sure[later]), w_lo(sure[earlier]));
+    };
+    if (too_close(bound.a_later.a, bound.a_later.b, ua, ub) || too_close(bound.b_later.b, bound.b_later.a, ub, ua)) {
+      return true;
+    }
+    const double within = c * (bound.nearest.a + bound.nearest.b) + tau - w_lo(boxes[ua]) - w_lo(boxes[ub]);
+    const double gx = std::max({a.x_lo - b.x_hi, b.x_lo - a.x_hi, 0.0});
+    const double gy = std::max({a.y_lo - b.y_hi, b.y_lo - a.y_hi, 0.0});
+    if (gx * gx + gy * gy > std::max(within, 0.0) * std::max(within, 0.0)) {  // false for NaN
+      const auto& sure = rigorous();
+      if (certainly_too_far(problem, a, b, bound.nearest.a, bound.nearest.b, w_lo(sure[ua]), w_lo(sure[ub]))) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
 
 }  // namespace tdoa::search
