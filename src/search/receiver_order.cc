@@ -1,7 +1,10 @@
 #include "search/receiver_order.h"
 
+#include "search/pair_bounds.h"
+
 #include <tdoa/verify.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -13,18 +16,14 @@ std::vector<int> choose_receiver_order(const Instance& instance) {
   std::vector<int> order(static_cast<std::size_t>(n));
   std::iota(order.begin(), order.end(), 0);
   if (n < 3) return order;
-  // |M_i - M_k| >= |d_ij - d_kj| for every signal both heard (triangle inequality); with many
-  // signals the largest such difference is close to the distance itself. NaN: no shared signal.
+  // |M_i - M_k| >= |d_ij - d_kj| for every signal both heard (the pair bounds, pair_bounds.h);
+  // with many signals the largest such difference is close to the distance itself. NaN: no
+  // shared signal.
   const double c = instance.speed_per_time_unit();
   Eigen::MatrixXd apart = Eigen::MatrixXd::Constant(n, n, std::nan(""));
-  for (int i = 0; i < n; ++i) {
-    for (int k = i + 1; k < n; ++k) {
-      for (int j = 0; j < instance.num_signals(); ++j) {
-        if (!instance.heard(i, j) || !instance.heard(k, j)) continue;
-        const double d = c * std::abs(instance.times(i, j) - instance.times(k, j));
-        if (std::isnan(apart(i, k)) || d > apart(i, k)) apart(i, k) = apart(k, i) = d;
-      }
-    }
+  for (const PairBound& bound : make_pair_bounds(instance)) {
+    const double later = std::max(bound.a_later.a - bound.a_later.b, bound.b_later.b - bound.b_later.a);
+    apart(bound.a, bound.b) = apart(bound.b, bound.a) = c * later;
   }
   int a = -1, b = -1;
   for (int i = 0; i < n; ++i) {
