@@ -101,9 +101,9 @@ struct SearchOptions {
   // as wide as the widest (off: always the widest).
   bool smear = true;
   // Default strategy: discard a cell where two searched points' boxes are certainly closer than
-  // some signal's range difference between them allows (with times of flight, TOA, also farther
-  // apart than two ranges to one point allow), before any signal's test (certified; the tests
-  // imply it, so it saves time and decides nothing new; off to measure it).
+  // some entries' range difference between them allows (on the ring sides, TOA and TDOA senders,
+  // also farther apart than two ranges to one free point allow), before any signal's test
+  // (certified; the tests imply it, so it saves time and decides nothing new; off to measure it).
   bool pair_bounds = true;
   // Default strategy: search the boxes of clusters whose representative fails at eps again at 8
   // and 64 times finer widths (within a quarter of the search's nodes), so that clusters only a
