@@ -701,6 +701,7 @@ TEST(PairBounds, TheTruthSatisfiesThemAndPairsTooCloseAreExcluded) {
       std::max(pair23->a_later.a - pair23->a_later.b, pair23->b_later.b - pair23->b_later.a) - 2 * eps;
   ASSERT_GT(apart, 0.01);
   boxes[3] = point_box(m(0, 2) + 0.5 * apart, m(1, 2), 1e-3);
+  EXPECT_TRUE(search::pair_bounds_exclude(problem, {*pair23}, boxes));  // that pair's bound alone
   EXPECT_TRUE(search::pair_bounds_exclude(problem, bounds, boxes));
   EXPECT_FALSE(search::pair_bounds_exclude(problem, {}, boxes));
 }
@@ -1061,7 +1062,6 @@ TEST(ReceiverSearch, PairBoundsChangeNoVerdict) {
     search.pair_bounds = false;
     const SearchResult without = search_receivers(s.instance, search);
     EXPECT_EQ(with.status, without.status) << with.brief_report() << without.brief_report();
-    EXPECT_LE(with.nodes, without.nodes) << "noise " << noise;
     EXPECT_EQ(with.nodes, without.nodes) << "noise " << noise;
     EXPECT_EQ(with.clusters.size(), without.clusters.size()) << "noise " << noise;
     EXPECT_TRUE(encloses(with, truth_coordinates(s.instance, with, s.truth))) << "noise " << noise;
