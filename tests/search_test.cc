@@ -1167,6 +1167,44 @@ TEST(ReceiverSearch, UnverifiedClustersAreSearchedAgainAndExcluded) {
   EXPECT_EQ(paper.message.find("searched again"), std::string::npos) << paper.message;
 }
 
+// Least squares from a cluster's most central box can settle in a local minimum: on run 27 of m = 25
+// one source sits at a second fit 0.04 from the true one (max residual 1.4e-5 s), on run 85 of m = 20
+// and run 66 of m = 10 several do and the receivers end 3e-3 off. Re-fitting outlying sources and
+// refining from further boxes of the cluster verifies each representative without a re-search.
+TEST(ReceiverSearch, RepresentativesOfExactDataVerifyWithoutSearchingAgain) {
+  for (const auto& [m, run] : {std::pair{25, 27}, std::pair{20, 85}, std::pair{10, 66}}) {
+    const Simulation s = protocol_instance(m, run);
+    SearchOptions search = exact_search(1e-3);
+    search.resolve = false;
+    const SearchResult result = search_receivers(s.instance, search);
+    ASSERT_EQ(result.status, SearchStatus::kUnique) << m << " " << run << ": " << result.brief_report();
+    const Solution& representative = result.clusters[0].representative;
+    EXPECT_TRUE(representative.verified) << m << " " << run << ": " << representative.max_residual;
+    EXPECT_LT(representative.max_residual, 1e-9);
+    EXPECT_TRUE(verify_configuration(s.instance, representative.configuration, 1e-9).pass);
+  }
+}
+
+// The receiver side re-fits a source that sits at a wrong fit (here moved across the disc) from
+// starts over the extent, and leaves the sources that fit alone.
+TEST(ReceiverSearch, ReseedMovesAnOutlyingSourceBack) {
+  const Simulation s = protocol_instance(20, 3);
+  const std::unique_ptr<search::Side> side = search::make_band_receiver_side(s.instance, 1e-9, 2);
+  const Configuration truth = to_gauge_frame(s.truth);
+  Configuration moved = truth;
+  moved.sources.col(4) = -truth.sources.col(4);
+  ASSERT_GT((moved.sources.col(4) - truth.sources.col(4)).norm(), 0.1);
+  ASSERT_TRUE(side->reseed(&moved));
+  EXPECT_LT((moved.sources.col(4) - truth.sources.col(4)).norm(), 1e-6);
+  EXPECT_LT(std::abs(moved.emission_times(4) - truth.emission_times(4)), 1e-6);
+  for (int j = 0; j < truth.sources.cols(); ++j) {
+    if (j != 4) {
+      EXPECT_TRUE(moved.sources.col(j) == truth.sources.col(j)) << j;
+    }
+  }
+  EXPECT_FALSE(side->reseed(&moved));  // nothing stands out any more
+}
+
 // Distinct verified solutions are a real ambiguity: searching again leaves them all. This exactly
 // determined instance has three; narrowing persistently (kAuto's choice here) separates them, and
 // backing off leaves two clusters, one of which holds two of them.

@@ -130,6 +130,7 @@ class BandReceiverSide : public Side {
   }
 
   Configuration start(const Box& box) const override;
+  bool reseed(Configuration* configuration) const override;
 
   Eigen::VectorXd coordinates(const Configuration& configuration) const override {
     return gauge_coordinates(configuration.receivers);
@@ -255,6 +256,15 @@ bool BandCellTest::narrow(Cell& cell) {
   return true;
 }
 
+// The emission time (time units) that best fits a source at `source` with the receivers fixed.
+double emission_at(const SignalData& signal, const Eigen::MatrixXd& receivers, const Eigen::Vector2d& source, double c) {
+  double sum = 0;
+  for (std::size_t k = 0; k < signal.heard.size(); ++k) {
+    sum += signal.time[k] - (receivers.col(signal.heard[k]) - source).norm() / c;
+  }
+  return signal.heard.empty() ? 0.0 : sum / static_cast<double>(signal.heard.size());
+}
+
 // How far the emission times implied by a source at (x, y) spread (range units).
 double spread_at(const SignalData& signal, const Eigen::MatrixXd& receivers, double x, double y) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -365,13 +375,48 @@ Configuration BandReceiverSide::start(const Box& box) const {
     }
     start.sources(0, j) = x;
     start.sources(1, j) = y;
-    double sum = 0;
-    for (std::size_t k = 0; k < signal.heard.size(); ++k) {
-      sum += signal.time[k] - (start.receivers.col(signal.heard[k]) - start.sources.col(j)).norm() / c;
-    }
-    start.emission_times(j) = signal.heard.empty() ? 0.0 : sum / static_cast<double>(signal.heard.size());
+    start.emission_times(j) = emission_at(signal, start.receivers, start.sources.col(j), c);
   }
   return start;
+}
+
+// A source is re-fitted when its signal's largest residual is at least this fraction of the
+// largest over all signals, and replaced when the new fit's cost is below this fraction of the old.
+constexpr double kReseedShare = 0.5;
+constexpr double kReseedGain = 0.25;
+
+bool BandReceiverSide::reseed(Configuration* configuration) const {
+  const double c = problem_.speed_per_unit;
+  const int m = static_cast<int>(signals_.size());
+  std::vector<double> worst(static_cast<std::size_t>(m), 0.0);
+  double overall = 0;
+  for (int j = 0; j < m; ++j) {
+    const SignalData& signal = signals_[static_cast<std::size_t>(j)];
+    for (std::size_t k = 0; k < signal.heard.size(); ++k) {
+      const double r = signal.time[k] - configuration->emission_times(j) -
+                       (configuration->receivers.col(signal.heard[k]) - configuration->sources.col(j)).norm() / c;
+      worst[static_cast<std::size_t>(j)] = std::max(worst[static_cast<std::size_t>(j)], std::abs(r));
+    }
+    overall = std::max(overall, worst[static_cast<std::size_t>(j)]);
+  }
+  if (!(overall > problem_.eps)) return false;  // every signal is explained already
+  bool moved = false;
+  for (int j = 0; j < m; ++j) {
+    if (!(worst[static_cast<std::size_t>(j)] >= kReseedShare * overall)) continue;
+    const SignalData& signal = signals_[static_cast<std::size_t>(j)];
+    Eigen::Vector2d best = configuration->sources.col(j);
+    const double before = fit_source(signal, configuration->receivers, &best);
+    double best_cost = before;
+    for (Eigen::Vector2d s : sector_starts(signal, configuration->receivers, problem_.extent)) {
+      const double cost = fit_source(signal, configuration->receivers, &s);
+      if (s.norm() <= problem_.extent && cost < best_cost) best_cost = cost, best = s;
+    }
+    if (!(best_cost < kReseedGain * before)) continue;
+    configuration->sources.col(j) = best;
+    configuration->emission_times(j) = emission_at(signal, configuration->receivers, best, c);
+    moved = true;
+  }
+  return moved;
 }
 
 }  // namespace

@@ -152,6 +152,7 @@ struct Group {
 };
 
 constexpr double kMinimaxReach = 2;
+constexpr int kReseedRounds = 3;
 
 // A configuration refined from the centre of `box` and checked against the exact inequalities.
 // Refinement works in the receivers' gauge frame and may only move it within (a width around)
@@ -171,6 +172,19 @@ Solution represent(const Instance& instance, const search::Side& side, const Box
   const bool refined_inside = within(refined);
   solution.configuration = refined_inside ? refined : start;
   VerifyReport report = verify_configuration(instance, solution.configuration, result.eps);
+  // A source at a second, wrong fit leaves its signal's residuals far above the others' while the
+  // receivers are nearly right (on exact data seed 25027 of the protocol's m = 25: one source 0.04
+  // off, max residual 1.4e-5 s): re-fit such sources from starts over the extent, and refine again.
+  for (int round = 0; round < kReseedRounds && !report.pass && refined_inside; ++round) {
+    Configuration again = solution.configuration;
+    if (!side.reseed(&again)) break;
+    refine_configuration(instance, &again);
+    again = to_gauge_frame(again);
+    if (!within(again)) break;
+    const VerifyReport better = verify_configuration(instance, again, result.eps);
+    if (!(better.max_residual < report.max_residual)) break;
+    solution.configuration = again, report = better;
+  }
   // Only a fit that stayed inside and misses by a little: on jittered data least squares' max
   // residual was 1.4 to 1.6 times the minimax one; a cluster beside a solution, whose fit left
   // it, would only pay for a refinement that leaves it too.
@@ -188,9 +202,12 @@ Solution represent(const Instance& instance, const search::Side& side, const Box
   return solution;
 }
 
+// How many boxes of a cluster its representative may be refined from, until one verifies.
+constexpr std::size_t kClusterStarts = 8;
+
 // Clusters, largest first, each with a representative refined from its most central box.
 std::vector<Group> make_clusters(const Instance& instance, const search::Side& side, std::vector<Box> leaves,
-                                 const SearchResult& result) {
+                                 const SearchResult& result, std::size_t max_starts = kClusterStarts) {
   std::vector<Group> clusters;
   // Boxes closer than the width are one cluster: narrowing (and, at a coarse width, a box that
   // cannot be excluded beside the solution) leaves gaps below the resolution asked for, and
@@ -205,17 +222,25 @@ std::vector<Group> make_clusters(const Instance& instance, const search::Side& s
       cluster.hull.lower = cluster.hull.lower.cwiseMin(leaves[static_cast<std::size_t>(index)].lower);
       cluster.hull.upper = cluster.hull.upper.cwiseMax(leaves[static_cast<std::size_t>(index)].upper);
     }
+    // The most central box first; should its fit fail, boxes at evenly spaced ranks of the boxes'
+    // distances from the hull's centre (least squares from one box can settle in a local minimum
+    // with some sources on wrong fits, mostly where receivers lie close together).
     const Eigen::VectorXd centre = 0.5 * (cluster.hull.lower + cluster.hull.upper);
-    int best = group[0];
+    std::vector<std::pair<double, int>> by_distance;
+    by_distance.reserve(group.size());
     for (const int index : group) {
       const Box& box = leaves[static_cast<std::size_t>(index)];
-      const Box& current = leaves[static_cast<std::size_t>(best)];
-      if ((0.5 * (box.lower + box.upper) - centre).squaredNorm() <
-          (0.5 * (current.lower + current.upper) - centre).squaredNorm()) {
-        best = index;
-      }
+      by_distance.emplace_back((0.5 * (box.lower + box.upper) - centre).squaredNorm(), index);
     }
-    cluster.representative = represent(instance, side, leaves[static_cast<std::size_t>(best)], cluster.hull, result);
+    const auto central = std::min_element(by_distance.begin(), by_distance.end());
+    cluster.representative = represent(instance, side, leaves[static_cast<std::size_t>(central->second)], cluster.hull, result);
+    const std::size_t starts = std::min(by_distance.size(), max_starts);
+    if (!cluster.representative.verified && starts > 1) std::sort(by_distance.begin(), by_distance.end());
+    for (std::size_t k = 1; k < starts && !cluster.representative.verified; ++k) {
+      const int index = by_distance[k * by_distance.size() / starts].second;
+      Solution candidate = represent(instance, side, leaves[static_cast<std::size_t>(index)], cluster.hull, result);
+      if (candidate.max_residual < cluster.representative.max_residual) cluster.representative = std::move(candidate);
+    }
     cluster.representative.box = cluster.hull;
     cluster.representative.box_count = cluster.boxes;
     Group entry{std::move(cluster), {}};
@@ -391,7 +416,9 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   result.uncertified = exploration.uncertified;
   result.max_open = exploration.max_open;
   result.open = std::move(exploration.open);
-  std::vector<Group> groups = make_clusters(instance, *side, std::move(exploration.leaves), result);
+  // A stopped search has used its time: one start per cluster.
+  std::vector<Group> groups =
+      make_clusters(instance, *side, std::move(exploration.leaves), result, exploration.stopped ? 1 : kClusterStarts);
   Resolution resolution;
   if (!exploration.stopped && options.strategy == SearchStrategy::kDefault && options.resolve) {
     resolution = resolve_unverified(instance, *side, options, started, &groups, &result);

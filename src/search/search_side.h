@@ -23,6 +23,11 @@ class Side {
   virtual std::unique_ptr<CellTest> make_test() const = 0;
   // A configuration to refine from, at the centre of a solution box; any Euclidean frame.
   virtual Configuration start(const Box& box) const = 0;
+  // Re-fits, one by one with everything else held fixed, the points that start() fits (sources, on
+  // the receiver side) whose residuals stand out, from several starts over the extent: a
+  // least-squares fit can settle with one of them at a second, wrong fit. `configuration` is in
+  // the gauge frame. Returns whether any point moved.
+  virtual bool reseed(Configuration* /*configuration*/) const { return false; }
   // The search coordinates of a configuration given in any Euclidean frame.
   virtual Eigen::VectorXd coordinates(const Configuration& configuration) const = 0;
   // Names of the search coordinates, in order ("x2", "x3", "y3", ... or "sx2", ..., "w1", ...).
