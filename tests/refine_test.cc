@@ -35,6 +35,36 @@ TEST(Refine, ConvergesOnExactData) {
   }
 }
 
+// With a bound on the sources' distance from receiver 1, both refinements keep every source within
+// it; without one, the farthest source of these data lies beyond it.
+TEST(Refine, SourcesStayWithinTheirBound) {
+  SimulationOptions options;
+  options.signals = 12;
+  options.seed = 7;
+  options.uniform_noise = 5e-4;
+  const Simulation s = simulate(options);
+  const Configuration truth = to_gauge_frame(s.truth);
+  const auto farthest = [](const Configuration& c) {
+    return (c.sources.colwise() - c.receivers.col(0)).colwise().norm().maxCoeff();
+  };
+  const double bound = 0.8 * farthest(truth);
+  Configuration free = truth;
+  refine_configuration(s.instance, &free);
+  EXPECT_GT(farthest(free), bound);
+  RefineOptions bounded;
+  bounded.max_source_distance = bound;
+  Configuration fit = truth;
+  const RefineSummary summary = refine_configuration(s.instance, &fit, bounded);
+  EXPECT_LE(farthest(fit), bound * (1 + 1e-12));
+  EXPECT_TRUE(std::isfinite(summary.final_cost));
+  MinimaxOptions tightening;
+  tightening.max_source_distance = bound;
+  Configuration tight = fit;
+  const MinimaxSummary minimax = refine_max_residual(s.instance, &tight, tightening);
+  EXPECT_LE(farthest(tight), bound * (1 + 1e-12));
+  EXPECT_LE(minimax.final_max, minimax.initial_max);
+}
+
 // Residuals within 1 % of the largest, and the largest, of a configuration.
 int near_largest(const Instance& instance, const Configuration& c, double* largest) {
   std::vector<double> residuals;

@@ -1185,6 +1185,26 @@ TEST(ReceiverSearch, RepresentativesOfExactDataVerifyWithoutSearchingAgain) {
   }
 }
 
+// On these jittered data least squares pushes a poorly localized source beyond the extent (2.05
+// from the receiver at the search's origin, extent 2), where the search never looked; kept within
+// it, the fit verifies at eps (max residual below 5e-4) without a re-search.
+TEST(ReceiverSearch, JitteredRepresentativesAreFittedWithinTheExtent) {
+  SimulationOptions options;
+  options.signals = 25;
+  options.seed = 25000;
+  options.uniform_noise = 5e-4;
+  const Simulation s = simulate(options);
+  SearchOptions search;
+  search.eps = 1e-3;
+  search.width = 1e-3;
+  search.resolve = false;
+  const SearchResult result = search_receivers(s.instance, search);
+  ASSERT_EQ(result.status, SearchStatus::kUnique) << result.brief_report();
+  const Solution& representative = result.clusters[0].representative;
+  EXPECT_TRUE(representative.verified) << representative.max_residual;
+  EXPECT_TRUE(verify_configuration(s.instance, representative.configuration, 1e-3).pass);
+}
+
 // The receiver side re-fits a source that sits at a wrong fit (here moved across the disc) from
 // starts over the extent, and leaves the sources that fit alone.
 TEST(ReceiverSearch, ReseedMovesAnOutlyingSourceBack) {

@@ -5,12 +5,17 @@
 #include <tdoa/configuration.h>
 #include <tdoa/instance.h>
 
+#include <limits>
+
 namespace tdoa {
 
 struct RefineOptions {
   int max_iterations = 100;
   double initial_lambda = 1e-3;   // damping, relative to the diagonal of J^T J
   double tolerance = 1e-15;       // stop when the cost falls by less than this fraction
+  // Every source is kept within this distance of receiver 1: one of the start, or of a step, that
+  // lies farther is pulled back onto the circle (the search's extent; far-field fits escape it).
+  double max_source_distance = std::numeric_limits<double>::infinity();
 };
 
 struct RefineSummary {
@@ -31,6 +36,7 @@ struct MinimaxOptions {
   int lawson_iterations = 20;     // reweightings of each linearized problem
   double initial_lambda = 1e-6;   // damping, relative to the diagonal of the weighted J^T J
   double tolerance = 1e-6;        // stop when a round lowers the max residual by less than this fraction
+  double max_source_distance = std::numeric_limits<double>::infinity();  // as in RefineOptions
 };
 
 struct MinimaxSummary {

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -191,11 +192,22 @@ Eigen::VectorXd damped_step(const Residuals& layout, const BlockNormal& n, doubl
   return step;
 }
 
+// Pulls every source farther than `radius` from receiver 1 back onto that circle (sphere).
+void bound_sources(double radius, Configuration* c) {
+  if (!(radius < std::numeric_limits<double>::infinity()) || c->sources.size() == 0) return;
+  for (Eigen::Index j = 0; j < c->sources.cols(); ++j) {
+    const Eigen::VectorXd offset = c->sources.col(j) - c->receivers.col(0);
+    const double distance = offset.norm();
+    if (distance > radius) c->sources.col(j) = c->receivers.col(0) + offset * (radius / distance);
+  }
+}
+
 }  // namespace
 
 RefineSummary refine_configuration(const Instance& instance, Configuration* configuration,
                                    const RefineOptions& options) {
   Configuration& c = *configuration;
+  bound_sources(options.max_source_distance, &c);
   const Residuals residuals(instance, c);
   RefineSummary summary;
   summary.initial_cost = summary.final_cost = cost_of(instance, c);
@@ -211,6 +223,7 @@ RefineSummary refine_configuration(const Instance& instance, Configuration* conf
     for (int attempt = 0; attempt < 12 && !improved; ++attempt) {
       const Eigen::VectorXd step = damped_step(residuals, normal, lambda);
       Configuration trial = residuals.moved(c, step);
+      bound_sources(options.max_source_distance, &trial);
       const double trial_cost = cost_of(instance, trial);
       if (std::isfinite(trial_cost) && trial_cost < cost) {
         c = std::move(trial);
@@ -234,6 +247,7 @@ RefineSummary refine_configuration(const Instance& instance, Configuration* conf
 MinimaxSummary refine_max_residual(const Instance& instance, Configuration* configuration,
                                    const MinimaxOptions& options) {
   Configuration& c = *configuration;
+  bound_sources(options.max_source_distance, &c);
   const Residuals residuals(instance, c);
   const int rows = residuals.rows(), cols = residuals.cols();
   Eigen::MatrixXd jacobian;  // dense, but solved by blocks (damped_step)
@@ -265,7 +279,8 @@ MinimaxSummary refine_max_residual(const Instance& instance, Configuration* conf
       weights /= weights.sum();
     }
     Eigen::VectorXd trial_residual;
-    const Configuration trial = residuals.moved(c, best_step);
+    Configuration trial = residuals.moved(c, best_step);
+    bound_sources(options.max_source_distance, &trial);
     residuals.evaluate(trial, &trial_residual, nullptr);
     const double trial_max = trial_residual.cwiseAbs().maxCoeff();
     summary.rounds = round + 1;

@@ -166,7 +166,12 @@ Solution represent(const Instance& instance, const search::Side& side, const Box
   };
   const Configuration start = to_gauge_frame(side.start(box));
   Configuration refined = start;
-  refine_configuration(instance, &refined);
+  // Sources stay within the extent, which is all the search looked at (receiver 1 of the gauge
+  // frame is the one at its origin): a least-squares fit on noisy data can push a poorly
+  // localized source out beyond it, and the fit would then be dropped for the unrefined start.
+  RefineOptions bounded;
+  bounded.max_source_distance = result.extent;
+  refine_configuration(instance, &refined, bounded);
   refined = to_gauge_frame(refined);  // refinement may mirror receiver 3 below the x-axis
   Solution solution;
   const bool refined_inside = within(refined);
@@ -178,7 +183,7 @@ Solution represent(const Instance& instance, const search::Side& side, const Box
   for (int round = 0; round < kReseedRounds && !report.pass && refined_inside; ++round) {
     Configuration again = solution.configuration;
     if (!side.reseed(&again)) break;
-    refine_configuration(instance, &again);
+    refine_configuration(instance, &again, bounded);
     again = to_gauge_frame(again);
     if (!within(again)) break;
     const VerifyReport better = verify_configuration(instance, again, result.eps);
@@ -190,7 +195,9 @@ Solution represent(const Instance& instance, const search::Side& side, const Box
   // it, would only pay for a refinement that leaves it too.
   if (!report.pass && refined_inside && report.max_residual <= kMinimaxReach * result.eps) {
     Configuration tight = solution.configuration;
-    refine_max_residual(instance, &tight);
+    MinimaxOptions tightening;
+    tightening.max_source_distance = result.extent;
+    refine_max_residual(instance, &tight, tightening);
     tight = to_gauge_frame(tight);
     if (within(tight)) {
       const VerifyReport tighter = verify_configuration(instance, tight, result.eps);
