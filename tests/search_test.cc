@@ -1205,6 +1205,41 @@ TEST(ReceiverSearch, JitteredRepresentativesAreFittedWithinTheExtent) {
   EXPECT_TRUE(verify_configuration(s.instance, representative.configuration, 1e-3).pass);
 }
 
+// A search its time limit stops refines the largest cluster's representative and, once a twentieth
+// of the limit beyond it has passed, gives the others a quick fit, checked like any other and said
+// to be unrefined (a hundred clusters' fits took a second beyond a limit of two).
+TEST(ReceiverSearch, AStoppedSearchGivesLateClustersQuickRepresentatives) {
+  SimulationOptions options;
+  options.signals = 40;
+  options.seed = 40013;
+  options.uniform_noise = 5e-4;
+  const Simulation s = simulate(options);
+  SearchOptions search;
+  search.eps = 1e-3;
+  search.width = 1e-3;
+  search.max_seconds = 0.3;
+  const SearchResult result = search_receivers(s.instance, search);
+  ASSERT_EQ(result.status, SearchStatus::kIncomplete) << result.brief_report();
+  ASSERT_FALSE(result.clusters.empty());
+  EXPECT_TRUE(result.clusters[0].representative.note.empty());
+  int unrefined = 0;
+  for (const SearchCluster& cluster : result.clusters) {
+    const Solution& representative = cluster.representative;
+    if (!representative.note.empty()) {
+      ++unrefined;
+      EXPECT_NE(representative.note.find("not refined"), std::string::npos) << representative.note;
+    }
+    EXPECT_EQ(representative.configuration.num_sources(), 40);
+    EXPECT_EQ(representative.verified, verify_configuration(s.instance, representative.configuration, 1e-3).pass);
+  }
+  if (result.clusters.size() >= 5) {
+    EXPECT_GE(unrefined, 1) << result.clusters.size() << " clusters";
+  }
+  if (unrefined > 0) {
+    EXPECT_NE(result.message.find("not refined"), std::string::npos) << result.message;
+  }
+}
+
 // The receiver side re-fits a source that sits at a wrong fit (here moved across the disc) from
 // starts over the extent, and leaves the sources that fit alone.
 TEST(ReceiverSearch, ReseedMovesAnOutlyingSourceBack) {

@@ -92,6 +92,7 @@ void print_summary(const Instance& instance, const SearchResult& result) {
     std::cout << "cluster " << k + 1 << ": " << cluster.boxes << " box(es), representative "
               << (s.verified ? "verified" : "NOT verified") << ", max residual " << figure(s.max_residual) << " "
               << to_string(instance.time_unit) << ", " << s.configuration.num_sources() << " sources\n";
+    if (!s.note.empty()) std::cout << "  note: " << s.note << "\n";
     if (k >= 3 && result.clusters.size() > 5) {
       std::cout << "  (" << result.clusters.size() - k - 1 << " more clusters in the result file)\n";
       break;

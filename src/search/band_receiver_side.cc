@@ -129,7 +129,8 @@ class BandReceiverSide : public Side {
     }
   }
 
-  Configuration start(const Box& box) const override;
+  Configuration start(const Box& box) const override { return start_at(box, true); }
+  Configuration quick_start(const Box& box) const override { return start_at(box, false); }
   bool reseed(Configuration* configuration) const override;
 
   Eigen::VectorXd coordinates(const Configuration& configuration) const override {
@@ -146,6 +147,11 @@ class BandReceiverSide : public Side {
   bool smears() const { return options_.smear; }
 
  private:
+  // `grid`: a source that the band test's point fits poorly is fitted from the best points of a
+  // polar grid too (start), or left at that point's fit (quick_start; the grid only where the
+  // test found no point).
+  Configuration start_at(const Box& box, bool grid) const;
+
   int n_;
   BandSideOptions options_;
   std::vector<PairBound> pair_bounds_;
@@ -335,7 +341,7 @@ double fit_source(const SignalData& signal, const Eigen::MatrixXd& receivers, Ei
   return cost;
 }
 
-Configuration BandReceiverSide::start(const Box& box) const {
+Configuration BandReceiverSide::start_at(const Box& box, bool grid) const {
   const std::vector<double> lo(box.lower.data(), box.lower.data() + box.lower.size());
   const std::vector<double> hi(box.upper.data(), box.upper.data() + box.upper.size());
   std::vector<ReceiverBox> boxes;
@@ -370,7 +376,7 @@ Configuration BandReceiverSide::start(const Box& box) const {
       const double r = boxes[static_cast<std::size_t>(i)].radius + c * problem_.eps;
       good += 4 * r * r;  // residuals within twice the true source's bound
     }
-    if (!(best_cost <= good)) {
+    if ((grid || !found) && !(best_cost <= good)) {
       for (const Eigen::Vector2d& s : sector_starts(signal, start.receivers, problem_.extent)) try_start(s);
     }
     start.sources(0, j) = x;

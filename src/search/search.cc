@@ -211,10 +211,17 @@ Solution represent(const Instance& instance, const search::Side& side, const Box
 
 // How many boxes of a cluster its representative may be refined from, until one verifies.
 constexpr std::size_t kClusterStarts = 8;
+constexpr double kRefineGrace = 1.05;
 
-// Clusters, largest first, each with a representative refined from its most central box.
+// What a representative that was not refined says of itself.
+constexpr const char* kUnrefinedNote =
+    "not refined: the search was stopped by a limit and had no time left; a quick fit from the cluster's central box";
+
+// Clusters, largest first, each with a representative refined from its most central box; past
+// `refine_until` (a stopped search's deadline), all but the largest get a quick start only.
 std::vector<Group> make_clusters(const Instance& instance, const search::Side& side, std::vector<Box> leaves,
-                                 const SearchResult& result, std::size_t max_starts = kClusterStarts) {
+                                 const SearchResult& result, std::size_t max_starts = kClusterStarts,
+                                 std::optional<Clock::time_point> refine_until = std::nullopt) {
   std::vector<Group> clusters;
   // Boxes closer than the width are one cluster: narrowing (and, at a coarse width, a box that
   // cannot be excluded beside the solution) leaves gaps below the resolution asked for, and
@@ -240,13 +247,24 @@ std::vector<Group> make_clusters(const Instance& instance, const search::Side& s
       by_distance.emplace_back((0.5 * (box.lower + box.upper) - centre).squaredNorm(), index);
     }
     const auto central = std::min_element(by_distance.begin(), by_distance.end());
-    cluster.representative = represent(instance, side, leaves[static_cast<std::size_t>(central->second)], cluster.hull, result);
-    const std::size_t starts = std::min(by_distance.size(), max_starts);
-    if (!cluster.representative.verified && starts > 1) std::sort(by_distance.begin(), by_distance.end());
-    for (std::size_t k = 1; k < starts && !cluster.representative.verified; ++k) {
-      const int index = by_distance[k * by_distance.size() / starts].second;
-      Solution candidate = represent(instance, side, leaves[static_cast<std::size_t>(index)], cluster.hull, result);
-      if (candidate.max_residual < cluster.representative.max_residual) cluster.representative = std::move(candidate);
+    const Box& central_box = leaves[static_cast<std::size_t>(central->second)];
+    if (refine_until && !clusters.empty() && Clock::now() >= *refine_until) {
+      // The quick start is checked like any representative: if it passes, it is verified.
+      Solution& quick = cluster.representative;
+      quick.configuration = to_gauge_frame(side.quick_start(central_box));
+      const VerifyReport report = verify_configuration(instance, quick.configuration, result.eps);
+      quick.max_residual = report.max_residual;
+      quick.verified = report.pass;
+      quick.note = kUnrefinedNote;
+    } else {
+      cluster.representative = represent(instance, side, central_box, cluster.hull, result);
+      const std::size_t starts = std::min(by_distance.size(), max_starts);
+      if (!cluster.representative.verified && starts > 1) std::sort(by_distance.begin(), by_distance.end());
+      for (std::size_t k = 1; k < starts && !cluster.representative.verified; ++k) {
+        const int index = by_distance[k * by_distance.size() / starts].second;
+        Solution candidate = represent(instance, side, leaves[static_cast<std::size_t>(index)], cluster.hull, result);
+        if (candidate.max_residual < cluster.representative.max_residual) cluster.representative = std::move(candidate);
+      }
     }
     cluster.representative.box = cluster.hull;
     cluster.representative.box_count = cluster.boxes;
@@ -423,9 +441,16 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   result.uncertified = exploration.uncertified;
   result.max_open = exploration.max_open;
   result.open = std::move(exploration.open);
-  // A stopped search has used its time: one start per cluster.
-  std::vector<Group> groups =
-      make_clusters(instance, *side, std::move(exploration.leaves), result, exploration.stopped ? 1 : kClusterStarts);
+  // A stopped search has used its time: one start per cluster, and past a twentieth of its time
+  // limit beyond that limit, quick starts for all but the largest cluster (at 10 ms each on
+  // jittered m = 40, a hundred clusters' fits took 1 s beyond a limit of 2 s).
+  std::optional<Clock::time_point> refine_until;
+  if (exploration.stopped && std::isfinite(options.max_seconds)) {
+    refine_until = started + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(options.max_seconds * kRefineGrace));
+  }
+  std::vector<Group> groups = make_clusters(instance, *side, std::move(exploration.leaves), result,
+                                            exploration.stopped ? 1 : kClusterStarts, refine_until);
   Resolution resolution;
   if (!exploration.stopped && options.strategy == SearchStrategy::kDefault && options.resolve) {
     resolution = resolve_unverified(instance, *side, options, started, &groups, &result);
@@ -478,6 +503,11 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   if (unverified > 0) {
     result.message += "; " + std::to_string(unverified) + " representative(s) not verified at eps (a smaller "
                       "width may exclude them)";
+  }
+  int unrefined = 0;
+  for (const SearchCluster& cluster : result.clusters) unrefined += cluster.representative.note == kUnrefinedNote ? 1 : 0;
+  if (unrefined > 0) {
+    result.message += "; " + std::to_string(unrefined) + " representative(s) not refined (no time left after the stop)";
   }
   result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
   return result;
