@@ -1124,11 +1124,13 @@ TEST(ReceiverSearch, PaperStrategyNodeCountsAreStable) {
   EXPECT_EQ(one.status, SearchStatus::kUnique);
 }
 
-// The protocol's instance with m signals, run `run` (4 receivers in the unit disc, exact times).
-Simulation protocol_instance(int m, int run) {
+// The protocol's instance with m signals, run `run` (4 receivers in the unit disc, exact times;
+// `jitter`: times jittered uniformly within it).
+Simulation protocol_instance(int m, int run, double jitter = 0) {
   SimulationOptions options;
   options.signals = m;
   options.seed = static_cast<std::uint64_t>(m) * 1000 + static_cast<std::uint64_t>(run);
+  if (jitter > 0) options.uniform_noise = jitter;
   return simulate(options);
 }
 
@@ -1189,11 +1191,7 @@ TEST(ReceiverSearch, RepresentativesOfExactDataVerifyWithoutSearchingAgain) {
 // from the receiver at the search's origin, extent 2), where the search never looked; kept within
 // it, the fit verifies at eps (max residual below 5e-4) without a re-search.
 TEST(ReceiverSearch, JitteredRepresentativesAreFittedWithinTheExtent) {
-  SimulationOptions options;
-  options.signals = 25;
-  options.seed = 25000;
-  options.uniform_noise = 5e-4;
-  const Simulation s = simulate(options);
+  const Simulation s = protocol_instance(25, 0, 5e-4);
   SearchOptions search;
   search.eps = 1e-3;
   search.width = 1e-3;
@@ -1209,11 +1207,7 @@ TEST(ReceiverSearch, JitteredRepresentativesAreFittedWithinTheExtent) {
 // of the limit beyond it has passed, gives the others a quick fit, checked like any other and said
 // to be unrefined (a hundred clusters' fits took a second beyond a limit of two).
 TEST(ReceiverSearch, AStoppedSearchGivesLateClustersQuickRepresentatives) {
-  SimulationOptions options;
-  options.signals = 40;
-  options.seed = 40013;
-  options.uniform_noise = 5e-4;
-  const Simulation s = simulate(options);
+  const Simulation s = protocol_instance(40, 13, 5e-4);
   SearchOptions search;
   search.eps = 1e-3;
   search.width = 1e-3;

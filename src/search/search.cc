@@ -212,6 +212,7 @@ Solution represent(const Instance& instance, const search::Side& side, const Box
 // How many boxes of a cluster its representative may be refined from, until one verifies.
 constexpr std::size_t kClusterStarts = 8;
 constexpr double kRefineGrace = 1.05;
+constexpr double kLongestDeadline = 1e9;  // seconds
 
 // What a representative that was not refined says of itself.
 constexpr const char* kUnrefinedNote =
@@ -445,7 +446,7 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   // limit beyond that limit, quick starts for all but the largest cluster (at 10 ms each on
   // jittered m = 40, a hundred clusters' fits took 1 s beyond a limit of 2 s).
   std::optional<Clock::time_point> refine_until;
-  if (exploration.stopped && std::isfinite(options.max_seconds)) {
+  if (exploration.stopped && options.max_seconds < kLongestDeadline) {  // a clock's range is finite
     refine_until = started + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double>(options.max_seconds * kRefineGrace));
   }

@@ -24,7 +24,7 @@ class Side {
   // A configuration to refine from, at the centre of a solution box; any Euclidean frame.
   virtual Configuration start(const Box& box) const = 0;
   // A cheaper start, for clusters a stopped search has no time left to refine: the receiver side
-  // skips start()'s grid of source starts.
+  // uses start()'s grid of source starts only where the band test found no point.
   virtual Configuration quick_start(const Box& box) const { return start(box); }
   // Re-fits, one by one with everything else held fixed, the points that start() fits (sources, on
   // the receiver side) whose residuals stand out, from several starts over the extent: a
