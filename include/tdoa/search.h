@@ -163,7 +163,8 @@ struct SearchResult {
   // whether it explains the data at eps. Not a cluster: other solutions may lie in open cells.
   std::optional<Solution> best_so_far;
   std::int64_t nodes = 0;
-  std::int64_t uncertified = 0;              // double said empty, intervals could not confirm: kept
+  std::int64_t uncertified = 0;              // double said empty, intervals could not confirm: kept (per test; the
+                                             // count can vary with the order a thread tests signals in)
   std::int64_t max_open = 0;                 // most cells created and not yet decided at one time
   double seconds = 0;
   int threads = 1;

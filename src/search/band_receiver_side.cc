@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <numeric>
 
 namespace tdoa::search {
 namespace {
@@ -65,6 +66,9 @@ class BandCellTest : public CellTest {
   std::vector<SourceRegion> regions_;
   std::vector<double> sources_;  // per signal, the source its test found in the last cell (NaN: none)
   std::vector<double> smear_;
+  // The order in which the signals are tested, the one that pruned a cell last on this thread
+  // first: depth-first, the next cells lie beside that one, and the same signals often prune them.
+  std::vector<std::size_t> order_;
 };
 
 class BandReceiverSide : public Side {
@@ -183,14 +187,22 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
   const std::vector<SignalData>& signals = side_.signals();
   const bool smears = side_.smears();
   if (smears) sources_.assign(2 * signals.size(), std::nan(""));
-  for (std::size_t j = 0; j < signals.size(); ++j) {
+  // A cell is pruned when any signal's emptiness is certified, and a kept cell has tested them
+  // all, so the order changes no verdict and no witness, only how soon a pruned cell is settled.
+  const std::size_t m = signals.size();
+  if (order_.size() != m) order_.resize(m), std::iota(order_.begin(), order_.end(), std::size_t{0});
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t j = order_[k];
     const Verdict verdict =
-        tester_.test(signals[j], boxes_, &cell.witness[j], &cell.witness[(1 + kRegionSlots) * signals.size() + 2 * j]);
+        tester_.test(signals[j], boxes_, &cell.witness[j], &cell.witness[(1 + kRegionSlots) * m + 2 * j]);
     if (smears && verdict == Verdict::kFeasible) {
       sources_[2 * j] = tester_.last_source_x(), sources_[2 * j + 1] = tester_.last_source_y();
     }
     if (verdict != Verdict::kEmpty) continue;
-    if (tester_.certify_last_empty(signals[j], boxes_)) return false;
+    if (tester_.certify_last_empty(signals[j], boxes_)) {
+      std::rotate(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(k), order_.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+      return false;
+    }
     ++*uncertified;
   }
   if (side_.narrows() && half_width(cell) <= cell.witness.back() &&
