@@ -8,13 +8,13 @@
 #include "search/pair_bounds.h"
 #include "search/search_side.h"
 #include "search/smear.h"
+#include "search/test_order.h"
 
 #include <Eigen/Dense>
 
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <numeric>
 
 namespace tdoa::search {
 namespace {
@@ -66,9 +66,7 @@ class BandCellTest : public CellTest {
   std::vector<SourceRegion> regions_;
   std::vector<double> sources_;  // per signal, the source its test found in the last cell (NaN: none)
   std::vector<double> smear_;
-  // The order in which the signals are tested, the one that pruned a cell last on this thread
-  // first: depth-first, the next cells lie beside that one, and the same signals often prune them.
-  std::vector<std::size_t> order_;
+  TestOrder order_;  // of the signals (test_order.h)
 };
 
 class BandReceiverSide : public Side {
@@ -187,10 +185,8 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
   const std::vector<SignalData>& signals = side_.signals();
   const bool smears = side_.smears();
   if (smears) sources_.assign(2 * signals.size(), std::nan(""));
-  // A cell is pruned when any signal's emptiness is certified, and a kept cell has tested them
-  // all, so the order changes no verdict and no witness, only how soon a pruned cell is settled.
   const std::size_t m = signals.size();
-  if (order_.size() != m) order_.resize(m), std::iota(order_.begin(), order_.end(), std::size_t{0});
+  order_.reset(m);
   for (std::size_t k = 0; k < m; ++k) {
     const std::size_t j = order_[k];
     const Verdict verdict =
@@ -200,7 +196,7 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
     }
     if (verdict != Verdict::kEmpty) continue;
     if (tester_.certify_last_empty(signals[j], boxes_)) {
-      std::rotate(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(k), order_.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+      order_.pruned_by(k);
       return false;
     }
     ++*uncertified;

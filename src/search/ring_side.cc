@@ -4,6 +4,7 @@
 #include "search/pair_bounds.h"
 #include "search/ring_test.h"
 #include "search/search_side.h"
+#include "search/test_order.h"
 
 #include <Eigen/Dense>
 
@@ -25,6 +26,7 @@ class RingCellTest : public CellTest {
   const RingSide& side_;
   RingTester tester_;
   std::vector<PointBox> boxes_, rigorous_;
+  TestOrder order_;  // of the free points (test_order.h)
 };
 
 // Searched points are "centres", the others "free points". For the senders side the centres are
@@ -251,11 +253,16 @@ bool RingCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
     return rigorous_;
   };
   if (pair_bounds_exclude(side_.problem(), side_.pair_bounds(), boxes_, rigorous)) return false;
-  for (std::size_t f = 0; f < side_.rings().size(); ++f) {
+  order_.reset(side_.rings().size());
+  for (std::size_t k = 0; k < order_.size(); ++k) {
+    const std::size_t f = order_[k];
     const std::vector<Ring>& rings = side_.rings()[f];
     double* witness = &cell.witness[2 * f];
     if (tester_.test(rings, boxes_, witness, witness + 1) != Verdict::kEmpty) continue;
-    if (tester_.certify_last_empty(rings, rigorous())) return false;
+    if (tester_.certify_last_empty(rings, rigorous())) {
+      order_.pruned_by(k);
+      return false;
+    }
     ++*uncertified;
   }
   return true;
