@@ -7,6 +7,7 @@
 #include "search/engine.h"
 #include "search/pair_bounds.h"
 #include "search/search_side.h"
+#include "search/test_order.h"
 #include "test_support.h"
 
 #include <chrono>
@@ -1232,6 +1233,29 @@ TEST(ReceiverSearch, AStoppedSearchGivesLateClustersQuickRepresentatives) {
   if (unrefined > 0) {
     EXPECT_NE(result.message.find("not refined"), std::string::npos) << result.message;
   }
+}
+
+// A cell's conditions are tested in move-to-front order of the last one that pruned a cell; the
+// order survives while the count stays.
+TEST(TestOrder, MovesTheLastPrunerToTheFront) {
+  search::TestOrder order;
+  order.reset(4);
+  const auto listed = [&order] {
+    std::vector<std::size_t> now;
+    for (std::size_t k = 0; k < order.size(); ++k) now.push_back(order[k]);
+    return now;
+  };
+  EXPECT_EQ(listed(), (std::vector<std::size_t>{0, 1, 2, 3}));
+  order.pruned_by(2);
+  EXPECT_EQ(listed(), (std::vector<std::size_t>{2, 0, 1, 3}));
+  order.pruned_by(3);
+  EXPECT_EQ(listed(), (std::vector<std::size_t>{3, 2, 0, 1}));
+  order.pruned_by(0);
+  EXPECT_EQ(listed(), (std::vector<std::size_t>{3, 2, 0, 1}));
+  order.reset(4);
+  EXPECT_EQ(listed(), (std::vector<std::size_t>{3, 2, 0, 1}));
+  order.reset(3);
+  EXPECT_EQ(listed(), (std::vector<std::size_t>{0, 1, 2}));
 }
 
 // The receiver side re-fits a source that sits at a wrong fit (here moved across the disc) from
