@@ -226,9 +226,6 @@ std::vector<std::vector<int>> connected_boxes(const std::vector<Box>& boxes, dou
     const auto is_whole = [&] {
       return size[static_cast<std::size_t>(find(parent, static_cast<int>(begin)))] == static_cast<int>(end - begin);
     };
-    // Neighbours in the sweep order first: in a dense paving they touch, which joins the bucket in
-    // one pass; the sweep then finds it whole at once.
-    for (std::size_t p = begin; p + 1 < end; ++p) try_pair(p, p + 1);
     for (std::size_t p = begin; p < end && !is_whole(); ++p) {
       const double reach = end_of(p) + tolerance;
       for (std::size_t q = p + 1; q < end && start_of(q) <= reach; ++q) try_pair(p, q);
