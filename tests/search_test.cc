@@ -1019,6 +1019,14 @@ Simulation twenty_signals(std::uint64_t seed) {
   return simulate(options);
 }
 
+// The jittered protocol's search: eps 1e-3 (the jitter is within 5e-4), width 1e-3.
+SearchOptions jittered_search() {
+  SearchOptions search;
+  search.eps = 1e-3;
+  search.width = 1e-3;
+  return search;
+}
+
 SearchOptions exact_search(double width) {
   SearchOptions search;
   search.eps = 1e-9;
@@ -1193,9 +1201,7 @@ TEST(ReceiverSearch, RepresentativesOfExactDataVerifyWithoutSearchingAgain) {
 // it, the fit verifies at eps (max residual below 5e-4) without a re-search.
 TEST(ReceiverSearch, JitteredRepresentativesAreFittedWithinTheExtent) {
   const Simulation s = protocol_instance(25, 0, 5e-4);
-  SearchOptions search;
-  search.eps = 1e-3;
-  search.width = 1e-3;
+  SearchOptions search = jittered_search();
   search.resolve = false;
   const SearchResult result = search_receivers(s.instance, search);
   ASSERT_EQ(result.status, SearchStatus::kUnique) << result.brief_report();
@@ -1209,9 +1215,7 @@ TEST(ReceiverSearch, JitteredRepresentativesAreFittedWithinTheExtent) {
 // to be unrefined (a hundred clusters' fits took a second beyond a limit of two).
 TEST(ReceiverSearch, AStoppedSearchGivesLateClustersQuickRepresentatives) {
   const Simulation s = protocol_instance(40, 13, 5e-4);
-  SearchOptions search;
-  search.eps = 1e-3;
-  search.width = 1e-3;
+  SearchOptions search = jittered_search();
   search.max_seconds = 0.3;
   const SearchResult result = search_receivers(s.instance, search);
   ASSERT_EQ(result.status, SearchStatus::kIncomplete) << result.brief_report();

@@ -349,6 +349,17 @@ double fit_source(const SignalData& signal, const Eigen::MatrixXd& receivers, Ei
   return cost;
 }
 
+// Fits from each of `starts` (receivers fixed); one that stays within the extent (a fit that
+// leaves it, towards a far-field fit say, is not a source the search allows) and costs less than
+// *cost becomes *best.
+void fit_best_of(const SignalData& signal, const Eigen::MatrixXd& receivers, double extent,
+                 const std::vector<Eigen::Vector2d>& starts, Eigen::Vector2d* best, double* cost) {
+  for (Eigen::Vector2d s : starts) {
+    const double fitted = fit_source(signal, receivers, &s);
+    if (s.norm() <= extent && fitted < *cost) *cost = fitted, *best = s;
+  }
+}
+
 Configuration BandReceiverSide::start_at(const Box& box, bool grid) const {
   const std::vector<double> lo(box.lower.data(), box.lower.data() + box.lower.size());
   const std::vector<double> hi(box.upper.data(), box.upper.data() + box.upper.size());
@@ -373,22 +384,18 @@ Configuration BandReceiverSide::start_at(const Box& box, bool grid) const {
     // and the best grid point in each of 8 sectors around receiver 1) are fitted and the best fit
     // seeds it.
     double best_cost = std::numeric_limits<double>::infinity();
-    // A fit that leaves the extent (towards a far-field fit, say) is not a source the search allows.
-    auto try_start = [&](Eigen::Vector2d s) {
-      const double cost = fit_source(signal, start.receivers, &s);
-      if (s.norm() <= problem_.extent && cost < best_cost) best_cost = cost, x = s.x(), y = s.y();
-    };
-    if (found) try_start({x, y});
+    Eigen::Vector2d best(x, y);
+    if (found) fit_best_of(signal, start.receivers, problem_.extent, {best}, &best, &best_cost);
     double good = 0;
     for (const int i : signal.heard) {
       const double r = boxes[static_cast<std::size_t>(i)].radius + c * problem_.eps;
       good += 4 * r * r;  // residuals within twice the true source's bound
     }
     if ((grid || !found) && !(best_cost <= good)) {
-      for (const Eigen::Vector2d& s : sector_starts(signal, start.receivers, problem_.extent)) try_start(s);
+      fit_best_of(signal, start.receivers, problem_.extent, sector_starts(signal, start.receivers, problem_.extent),
+                  &best, &best_cost);
     }
-    start.sources(0, j) = x;
-    start.sources(1, j) = y;
+    start.sources.col(j) = best;
     start.emission_times(j) = emission_at(signal, start.receivers, start.sources.col(j), c);
   }
   return start;
@@ -421,10 +428,8 @@ bool BandReceiverSide::reseed(Configuration* configuration) const {
     Eigen::Vector2d best = configuration->sources.col(j);
     const double before = fit_source(signal, configuration->receivers, &best);
     double best_cost = before;
-    for (Eigen::Vector2d s : sector_starts(signal, configuration->receivers, problem_.extent)) {
-      const double cost = fit_source(signal, configuration->receivers, &s);
-      if (s.norm() <= problem_.extent && cost < best_cost) best_cost = cost, best = s;
-    }
+    fit_best_of(signal, configuration->receivers, problem_.extent,
+                sector_starts(signal, configuration->receivers, problem_.extent), &best, &best_cost);
     if (!(best_cost < kReseedGain * before)) continue;
     configuration->sources.col(j) = best;
     configuration->emission_times(j) = emission_at(signal, configuration->receivers, best, c);

@@ -218,11 +218,13 @@ constexpr double kLongestDeadline = 1e9;  // seconds
 constexpr const char* kUnrefinedNote =
     "not refined: the search was stopped by a limit and had no time left; a quick fit from the cluster's central box";
 
-// Clusters, largest first, each with a representative refined from its most central box; past
-// `refine_until` (a stopped search's deadline), all but the largest get a quick start only.
+// Clusters, largest first, each with a representative refined from its most central box (and up
+// to kClusterStarts boxes until one verifies). `stopped_until`: the search was stopped by a limit,
+// so one box per cluster, and past this time all but the largest get a quick start only.
 std::vector<Group> make_clusters(const Instance& instance, const search::Side& side, std::vector<Box> leaves,
-                                 const SearchResult& result, std::size_t max_starts = kClusterStarts,
-                                 std::optional<Clock::time_point> refine_until = std::nullopt) {
+                                 const SearchResult& result,
+                                 std::optional<Clock::time_point> stopped_until = std::nullopt) {
+  const std::size_t max_starts = stopped_until ? 1 : kClusterStarts;
   std::vector<Group> clusters;
   // Boxes closer than the width are one cluster: narrowing (and, at a coarse width, a box that
   // cannot be excluded beside the solution) leaves gaps below the resolution asked for, and
@@ -249,7 +251,7 @@ std::vector<Group> make_clusters(const Instance& instance, const search::Side& s
     }
     const auto central = std::min_element(by_distance.begin(), by_distance.end());
     const Box& central_box = leaves[static_cast<std::size_t>(central->second)];
-    if (refine_until && !clusters.empty() && Clock::now() >= *refine_until) {
+    if (stopped_until && !clusters.empty() && Clock::now() >= *stopped_until) {
       // The quick start is checked like any representative: if it passes, it is verified.
       Solution& quick = cluster.representative;
       quick.configuration = to_gauge_frame(side.quick_start(central_box));
@@ -445,13 +447,14 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   // A stopped search has used its time: one start per cluster, and past a twentieth of its time
   // limit beyond that limit, quick starts for all but the largest cluster (at 10 ms each on
   // jittered m = 40, a hundred clusters' fits took 1 s beyond a limit of 2 s).
-  std::optional<Clock::time_point> refine_until;
-  if (exploration.stopped && options.max_seconds < kLongestDeadline) {  // a clock's range is finite
-    refine_until = started + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(options.max_seconds * kRefineGrace));
+  std::optional<Clock::time_point> stopped_until;
+  if (exploration.stopped) {
+    stopped_until = options.max_seconds < kLongestDeadline  // a clock's range is finite
+                        ? started + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(options.max_seconds * kRefineGrace))
+                        : Clock::time_point::max();
   }
-  std::vector<Group> groups = make_clusters(instance, *side, std::move(exploration.leaves), result,
-                                            exploration.stopped ? 1 : kClusterStarts, refine_until);
+  std::vector<Group> groups = make_clusters(instance, *side, std::move(exploration.leaves), result, stopped_until);
   Resolution resolution;
   if (!exploration.stopped && options.strategy == SearchStrategy::kDefault && options.resolve) {
     resolution = resolve_unverified(instance, *side, options, started, &groups, &result);
