@@ -6,6 +6,7 @@
 #include "search/band_test.h"
 #include "search/engine.h"
 #include "search/pair_bounds.h"
+#include "search/refined_inside.h"
 #include "search/search_side.h"
 #include "search/test_order.h"
 #include "test_support.h"
@@ -1208,6 +1209,58 @@ TEST(ReceiverSearch, JitteredRepresentativesAreFittedWithinTheExtent) {
   const Solution& representative = result.clusters[0].representative;
   EXPECT_TRUE(representative.verified) << representative.max_residual;
   EXPECT_TRUE(verify_configuration(s.instance, representative.configuration, 1e-3).pass);
+}
+
+// A declared diameter is part of what the search assumes: a configuration with two points farther
+// apart explains the data only outside the searched scene, so no representative may be verified
+// there. One source is moved to 1.9 from receiver 1 (within the extent 2) straight away from the
+// receiver farthest from it, whose distance then exceeds the diameter 2; the default strategy,
+// which prunes by the diameter, and the paper strategy, which does not (its cluster at the truth
+// stays), must both leave it unverified.
+TEST(ReceiverSearch, NoRepresentativeIsVerifiedBeyondTheDiameter) {
+  SimulationOptions options;
+  options.signals = 8;
+  options.seed = 3;
+  Simulation s = simulate(options);
+  Configuration& truth = s.truth;
+  const Eigen::Vector2d r1 = truth.receivers.col(0);
+  Eigen::Index farthest = 1;
+  for (Eigen::Index i = 2; i < truth.receivers.cols(); ++i) {
+    if ((truth.receivers.col(i) - r1).norm() > (truth.receivers.col(farthest) - r1).norm()) farthest = i;
+  }
+  const Eigen::Vector2d away = (r1 - truth.receivers.col(farthest)).normalized();
+  truth.sources.col(0) = r1 + 1.9 * away;
+  ASSERT_GT((truth.sources.col(0) - truth.receivers.col(farthest)).norm(), 2.2);
+  const double c = s.instance.speed_per_time_unit();
+  for (Eigen::Index i = 0; i < truth.receivers.cols(); ++i) {
+    s.instance.times(i, 0) = truth.emission_times(0) + (truth.receivers.col(i) - truth.sources.col(0)).norm() / c;
+  }
+  s.instance.diameter = 2;
+  s.instance.extent = 2;
+  ASSERT_TRUE(verify_configuration(s.instance, truth, 1e-9).pass);
+  for (const SearchStrategy strategy : {SearchStrategy::kDefault, SearchStrategy::kPaper}) {
+    SearchOptions search;
+    search.eps = 1e-9;
+    search.width = 2e-2;
+    search.strategy = strategy;
+    search.keep_boxes = true;
+    const SearchResult r = search_receivers(s.instance, search);
+    const char* name = strategy == SearchStrategy::kPaper ? "paper: " : "default: ";
+    for (const SearchCluster& cluster : r.clusters) {
+      const Solution& representative = cluster.representative;
+      EXPECT_FALSE(representative.verified) << name << r.brief_report();
+      // One that explains the data says why it is not verified.
+      if (representative.max_residual <= r.eps) {
+        EXPECT_NE(representative.note.find("diameter"), std::string::npos) << name << representative.note;
+      }
+    }
+    // The default strategy prunes by the diameter (what it keeps hugs the diameter's boundary
+    // beside the truth, where the residuals fall towards zero but stay above eps); the paper
+    // strategy keeps the truth, which explains the data: only the diameter rules it out.
+    if (strategy == SearchStrategy::kPaper) {
+      EXPECT_TRUE(encloses(r, search_variables_of(s.instance, r, truth))) << r.brief_report();
+    }
+  }
 }
 
 // A search its time limit stops refines the largest cluster's representative and, once a twentieth

@@ -16,6 +16,10 @@ struct RefineOptions {
   // Every source is kept within this distance of receiver 1: one of the start, or of a step, that
   // lies farther is pulled back onto the circle (the search's extent; far-field fits escape it).
   double max_source_distance = std::numeric_limits<double>::infinity();
+  // Every source is kept within this distance of every receiver (the scene's diameter): one that
+  // lies farther is moved towards the receivers' centroid until it is within (before the pull
+  // towards receiver 1 above, which keeps it so).
+  double diameter = std::numeric_limits<double>::infinity();
 };
 
 struct RefineSummary {
@@ -37,6 +41,7 @@ struct MinimaxOptions {
   double initial_lambda = 1e-6;   // damping, relative to the diagonal of the weighted J^T J
   double tolerance = 1e-6;        // stop when a round lowers the max residual by less than this fraction
   double max_source_distance = std::numeric_limits<double>::infinity();  // as in RefineOptions
+  double diameter = std::numeric_limits<double>::infinity();             // as in RefineOptions
 };
 
 struct MinimaxSummary {

@@ -193,8 +193,32 @@ Eigen::VectorXd damped_step(const Residuals& layout, const BlockNormal& n, doubl
 }
 
 // Pulls every source farther than `radius` from receiver 1 back onto that circle (sphere).
-void bound_sources(double radius, Configuration* c) {
-  if (!(radius < std::numeric_limits<double>::infinity()) || c->sources.size() == 0) return;
+// The farthest receiver's distance from (x, y).
+double farthest_receiver(const Configuration& c, const Eigen::VectorXd& point) {
+  return (c.receivers.colwise() - point).colwise().norm().maxCoeff();
+}
+
+// Keeps every source within `diameter` of every receiver and within `radius` of receiver 1. The
+// points within the diameter of every receiver form a convex set holding the receivers' centroid
+// (where the receivers are within the diameter of each other), so a source beyond it is moved
+// along the segment to the centroid, by bisection, until it is inside; the pull towards receiver 1
+// that follows stays inside it (receiver 1 is in it too).
+void bound_sources(double radius, double diameter, Configuration* c) {
+  if (c->sources.size() == 0) return;
+  if (diameter < std::numeric_limits<double>::infinity()) {
+    const Eigen::VectorXd centroid = c->receivers.rowwise().mean();
+    for (Eigen::Index j = 0; j < c->sources.cols(); ++j) {
+      const Eigen::VectorXd source = c->sources.col(j);
+      if (!(farthest_receiver(*c, source) > diameter)) continue;
+      double inside = 0, outside = 1;  // shares of the way from the centroid to the source
+      for (int step = 0; step < 50; ++step) {
+        const double share = 0.5 * (inside + outside);
+        (farthest_receiver(*c, centroid + share * (source - centroid)) <= diameter ? inside : outside) = share;
+      }
+      c->sources.col(j) = centroid + inside * (source - centroid);
+    }
+  }
+  if (!(radius < std::numeric_limits<double>::infinity())) return;
   for (Eigen::Index j = 0; j < c->sources.cols(); ++j) {
     const Eigen::VectorXd offset = c->sources.col(j) - c->receivers.col(0);
     const double distance = offset.norm();
@@ -207,7 +231,7 @@ void bound_sources(double radius, Configuration* c) {
 RefineSummary refine_configuration(const Instance& instance, Configuration* configuration,
                                    const RefineOptions& options) {
   Configuration& c = *configuration;
-  bound_sources(options.max_source_distance, &c);
+  bound_sources(options.max_source_distance, options.diameter, &c);
   const Residuals residuals(instance, c);
   RefineSummary summary;
   summary.initial_cost = summary.final_cost = cost_of(instance, c);
@@ -223,7 +247,7 @@ RefineSummary refine_configuration(const Instance& instance, Configuration* conf
     for (int attempt = 0; attempt < 12 && !improved; ++attempt) {
       const Eigen::VectorXd step = damped_step(residuals, normal, lambda);
       Configuration trial = residuals.moved(c, step);
-      bound_sources(options.max_source_distance, &trial);
+      bound_sources(options.max_source_distance, options.diameter, &trial);
       const double trial_cost = cost_of(instance, trial);
       if (std::isfinite(trial_cost) && trial_cost < cost) {
         c = std::move(trial);
@@ -247,7 +271,7 @@ RefineSummary refine_configuration(const Instance& instance, Configuration* conf
 MinimaxSummary refine_max_residual(const Instance& instance, Configuration* configuration,
                                    const MinimaxOptions& options) {
   Configuration& c = *configuration;
-  bound_sources(options.max_source_distance, &c);
+  bound_sources(options.max_source_distance, options.diameter, &c);
   const Residuals residuals(instance, c);
   const int rows = residuals.rows(), cols = residuals.cols();
   Eigen::MatrixXd jacobian;  // dense, but solved by blocks (damped_step)
@@ -280,7 +304,7 @@ MinimaxSummary refine_max_residual(const Instance& instance, Configuration* conf
     }
     Eigen::VectorXd trial_residual;
     Configuration trial = residuals.moved(c, best_step);
-    bound_sources(options.max_source_distance, &trial);
+    bound_sources(options.max_source_distance, options.diameter, &trial);
     residuals.evaluate(trial, &trial_residual, nullptr);
     const double trial_max = trial_residual.cwiseAbs().maxCoeff();
     summary.rounds = round + 1;

@@ -2,6 +2,8 @@
 
 #include "search/pair_bounds.h"
 
+#include "search/refined_inside.h"
+
 #include <tdoa/verify.h>
 
 #include <algorithm>
@@ -80,9 +82,7 @@ void restore_receiver_order(const Instance& original, SearchResult* result) {
   const std::vector<int>& order = result->receiver_order;
   const auto restore = [&](Solution* solution) {
     solution->configuration = to_gauge_frame(receivers_in_order(solution->configuration, order, /*back=*/true));
-    const VerifyReport report = verify_configuration(original, solution->configuration, result->eps);
-    solution->max_residual = report.max_residual;
-    solution->verified = report.pass;
+    judge_solution(original, *result, solution);
   };
   for (SearchCluster& cluster : result->clusters) restore(&cluster.representative);
   if (result->best_so_far) restore(&*result->best_so_far);

@@ -4,21 +4,64 @@
 
 #include <tdoa/configuration.h>
 #include <tdoa/result.h>
+#include <tdoa/search.h>
+#include <tdoa/verify.h>
 
 #include <Eigen/Core>
 
+#include <limits>
+#include <string>
+
 namespace tdoa::search {
 
-// Whether search coordinates x lie in `region` (within `width`) and every source within the
-// extent of c's first receiver (the one the search put at the origin): refinement can otherwise
-// push a source out towards infinity, where the search never looked.
+// Whether every two receivers and every source and receiver of c lie within `diameter`, give or
+// take the width on either end: what the searches assume of a scene with a diameter (sources are
+// not bounded against each other by the receiver search, so neither are they here).
+inline bool within_diameter(const Configuration& c, double diameter, double width) {
+  if (!(diameter < std::numeric_limits<double>::infinity())) return true;
+  const double reach = diameter * (1 + 1e-9) + 2 * width;
+  for (Eigen::Index i = 0; i < c.receivers.cols(); ++i) {
+    const auto too_far = [&](const Eigen::MatrixXd& points) {
+      return points.size() > 0 && ((points.colwise() - c.receivers.col(i)).colwise().norm().array() > reach).any();
+    };
+    if (too_far(c.receivers) || too_far(c.sources)) return false;
+  }
+  return true;
+}
+
+// Whether search coordinates x lie in `region` (within `width`), every source within the extent
+// of c's first receiver (the one the search put at the origin) and, given a diameter, its points
+// within it (within_diameter): refinement can otherwise push a source out towards infinity, or beyond the
+// diameter from another receiver, where the search never looked (a configuration out there,
+// even one that explains the data, is not one the search's clusters speak for).
 inline bool refined_inside(const Eigen::VectorXd& x, const Configuration& c, const Box& region, double extent,
-                           double width) {
+                           double width, double diameter = std::numeric_limits<double>::infinity()) {
   const bool sources_inside =
       c.sources.size() == 0 ||
       (c.sources.colwise() - c.receivers.col(0)).colwise().norm().maxCoeff() <= extent * (1 + 1e-9) + width;
   return x.allFinite() && sources_inside && ((x - region.lower).array() >= -width).all() &&
-         ((region.upper - x).array() >= -width).all();
+         ((region.upper - x).array() >= -width).all() && within_diameter(c, diameter, width);
+}
+
+inline constexpr const char* kBeyondDiameterNote =
+    "explains the data at eps, but a source or receiver lies farther than the diameter from a receiver, which the search ruled out";
+
+// Checks a solution against the exact inequalities at the search's eps: verified only if it
+// passes and, where the search had a diameter, keeps every two points within it (else noted).
+// Every verdict on a reported configuration goes through here, also after it is moved back to
+// the instance's receiver order or emission times.
+inline void judge_solution(const Instance& instance, const SearchResult& result, Solution* solution) {
+  const VerifyReport report = verify_configuration(instance, solution->configuration, result.eps);
+  solution->max_residual = report.max_residual;
+  solution->verified = report.pass;
+  if (report.pass && !within_diameter(solution->configuration,
+                                      result.diameter.value_or(std::numeric_limits<double>::infinity()),
+                                      result.width)) {
+    solution->verified = false;
+    if (solution->note.find(kBeyondDiameterNote) == std::string::npos) {
+      solution->note += (solution->note.empty() ? "" : "; ") + std::string(kBeyondDiameterNote);
+    }
+  }
 }
 
 }  // namespace tdoa::search

@@ -161,16 +161,19 @@ constexpr int kReseedRounds = 3;
 // inside it lies close by.
 Solution represent(const Instance& instance, const search::Side& side, const Box& box, const Box& region,
                    const SearchResult& result) {
+  const double diameter = result.diameter.value_or(std::numeric_limits<double>::infinity());
   const auto within = [&](const Configuration& c) {
-    return search::refined_inside(side.coordinates(c), c, region, result.extent, result.width);
+    return search::refined_inside(side.coordinates(c), c, region, result.extent, result.width, diameter);
   };
   const Configuration start = to_gauge_frame(side.start(box));
   Configuration refined = start;
-  // Sources stay within the extent, which is all the search looked at (receiver 1 of the gauge
-  // frame is the one at its origin): a least-squares fit on noisy data can push a poorly
-  // localized source out beyond it, and the fit would then be dropped for the unrefined start.
+  // Sources stay within the extent, and within the diameter of every receiver, which is all the
+  // search looked at (receiver 1 of the gauge frame is the one at its origin): a least-squares fit
+  // on noisy data can push a poorly localized source out beyond them, and the fit would then be
+  // dropped for the unrefined start.
   RefineOptions bounded;
   bounded.max_source_distance = result.extent;
+  bounded.diameter = diameter;
   refine_configuration(instance, &refined, bounded);
   refined = to_gauge_frame(refined);  // refinement may mirror receiver 3 below the x-axis
   Solution solution;
@@ -197,6 +200,7 @@ Solution represent(const Instance& instance, const search::Side& side, const Box
     Configuration tight = solution.configuration;
     MinimaxOptions tightening;
     tightening.max_source_distance = result.extent;
+    tightening.diameter = diameter;
     refine_max_residual(instance, &tight, tightening);
     tight = to_gauge_frame(tight);
     if (within(tight)) {
@@ -204,8 +208,7 @@ Solution represent(const Instance& instance, const search::Side& side, const Box
       if (tighter.max_residual < report.max_residual) solution.configuration = tight, report = tighter;
     }
   }
-  solution.max_residual = report.max_residual;
-  solution.verified = report.pass;
+  search::judge_solution(instance, result, &solution);
   return solution;
 }
 
@@ -255,10 +258,8 @@ std::vector<Group> make_clusters(const Instance& instance, const search::Side& s
       // The quick start is checked like any representative: if it passes, it is verified.
       Solution& quick = cluster.representative;
       quick.configuration = to_gauge_frame(side.quick_start(central_box));
-      const VerifyReport report = verify_configuration(instance, quick.configuration, result.eps);
-      quick.max_residual = report.max_residual;
-      quick.verified = report.pass;
       quick.note = kUnrefinedNote;
+      search::judge_solution(instance, result, &quick);
     } else {
       cluster.representative = represent(instance, side, central_box, cluster.hull, result);
       const std::size_t starts = std::min(by_distance.size(), max_starts);

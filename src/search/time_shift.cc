@@ -1,5 +1,7 @@
 #include "search/time_shift.h"
 
+#include "search/refined_inside.h"
+
 #include <tdoa/verify.h>
 
 #include <algorithm>
@@ -64,9 +66,7 @@ void unshift_result(const Instance& original, const TimeShift& shift,
     for (Eigen::Index j = 0; j < configuration.emission_times.size(); ++j) {
       configuration.emission_times(j) += shift.offsets[static_cast<std::size_t>(j)];
     }
-    const VerifyReport report = verify_configuration(original, configuration, result->eps);
-    solution->max_residual = report.max_residual;
-    solution->verified = report.pass;
+    judge_solution(original, *result, solution);
   };
   for (SearchCluster& cluster : result->clusters) {
     move_box(moves, &cluster.hull);
