@@ -65,6 +65,42 @@ TEST(Refine, SourcesStayWithinTheirBound) {
   EXPECT_LE(minimax.final_max, minimax.initial_max);
 }
 
+// With a diameter, both refinements keep every source within it of every receiver (and within
+// the bound about receiver 1 as well); without one, a source of these data lies beyond it.
+TEST(Refine, SourcesStayWithinTheDiameterOfEveryReceiver) {
+  SimulationOptions options;
+  options.signals = 12;
+  options.seed = 7;
+  options.uniform_noise = 5e-4;
+  const Simulation s = simulate(options);
+  const Configuration truth = to_gauge_frame(s.truth);
+  const auto farthest = [](const Configuration& c) {  // the largest source-receiver distance
+    double largest = 0;
+    for (Eigen::Index i = 0; i < c.receivers.cols(); ++i) {
+      largest = std::max(largest, (c.sources.colwise() - c.receivers.col(i)).colwise().norm().maxCoeff());
+    }
+    return largest;
+  };
+  const double diameter = 0.9 * farthest(truth);
+  Configuration free = truth;
+  refine_configuration(s.instance, &free);
+  ASSERT_GT(farthest(free), diameter);
+  RefineOptions bounded;
+  bounded.diameter = diameter;
+  bounded.max_source_distance = 2;
+  Configuration fit = truth;
+  const RefineSummary summary = refine_configuration(s.instance, &fit, bounded);
+  EXPECT_LE(farthest(fit), diameter * (1 + 1e-12));
+  EXPECT_LE((fit.sources.colwise() - fit.receivers.col(0)).colwise().norm().maxCoeff(), 2 * (1 + 1e-12));
+  EXPECT_TRUE(std::isfinite(summary.final_cost));
+  MinimaxOptions tightening;
+  tightening.diameter = diameter;
+  Configuration tight = fit;
+  const MinimaxSummary minimax = refine_max_residual(s.instance, &tight, tightening);
+  EXPECT_LE(farthest(tight), diameter * (1 + 1e-12));
+  EXPECT_LE(minimax.final_max, minimax.initial_max);
+}
+
 // Residuals within 1 % of the largest, and the largest, of a configuration.
 int near_largest(const Instance& instance, const Configuration& c, double* largest) {
   std::vector<double> residuals;
