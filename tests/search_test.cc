@@ -1805,6 +1805,29 @@ TEST(ReceiverSearch, StoppedPaperStrategyReportsFewOpenCellsThatCoverTheTruth) {
   }
 }
 
+// The memory limit counts what a breadth-first level holds: each cell to be split with its
+// per-signal memory (at m = 20 about 1.9 kB, where a bare box of 5 coordinates takes 144 bytes).
+// A limit of 4 MB stops the paper strategy once a level holds about 2,000 such cells, and what it
+// leaves still covers the truth.
+TEST(ReceiverSearch, PaperStrategyStopsAtTheMemoryItsCellsHold) {
+  const Simulation s = twenty_signals(20085);
+  SearchOptions options;
+  options.eps = 1e-9;
+  options.width = 1e-3;
+  options.strategy = SearchStrategy::kPaper;
+  options.keep_boxes = true;
+  options.max_nodes = 200000;
+  options.max_memory = 4 << 20;
+  const SearchResult result = search_receivers(s.instance, options);
+  ASSERT_EQ(result.status, SearchStatus::kIncomplete);
+  // (865 nodes here; counting bare boxes, it ran to 27,201.)
+  EXPECT_LT(result.nodes, 5000) << result.brief_report();
+  EXPECT_TRUE(encloses(result, truth_coordinates(s.instance, result, s.truth)));
+  options.max_memory = 64 << 20;  // room for about 30,000 cells: the search goes further
+  const SearchResult roomier = search_receivers(s.instance, options);
+  EXPECT_GT(roomier.nodes, result.nodes) << roomier.brief_report();
+}
+
 TEST(ReceiverSearch, ValidatesOptions) {
   const Instance instance = read_instance(std::string(TDOA_DATA_DIR) + "/room.csv");  // 3-D
   EXPECT_NE(SearchOptions{}.validate(instance).find("plane"), std::string::npos);

@@ -192,8 +192,7 @@ Eigen::VectorXd damped_step(const Residuals& layout, const BlockNormal& n, doubl
   return step;
 }
 
-// Pulls every source farther than `radius` from receiver 1 back onto that circle (sphere).
-// The farthest receiver's distance from (x, y).
+// The farthest receiver's distance from `point`.
 double farthest_receiver(const Configuration& c, const Eigen::VectorXd& point) {
   return (c.receivers.colwise() - point).colwise().norm().maxCoeff();
 }
@@ -201,8 +200,9 @@ double farthest_receiver(const Configuration& c, const Eigen::VectorXd& point) {
 // Keeps every source within `diameter` of every receiver and within `radius` of receiver 1. The
 // points within the diameter of every receiver form a convex set holding the receivers' centroid
 // (where the receivers are within the diameter of each other), so a source beyond it is moved
-// along the segment to the centroid, by bisection, until it is inside; the pull towards receiver 1
-// that follows stays inside it (receiver 1 is in it too).
+// along the segment to the centroid, by bisection, until it is inside; then one farther than
+// `radius` from receiver 1 is pulled back onto that circle (sphere), which stays inside the
+// first set (receiver 1 is in it too).
 void bound_sources(double radius, double diameter, Configuration* c) {
   if (c->sources.size() == 0) return;
   if (diameter < std::numeric_limits<double>::infinity()) {

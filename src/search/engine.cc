@@ -20,6 +20,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr int kCheckEvery = 64;  // nodes between checks of the limits
+constexpr std::size_t kChunkCells = std::size_t{1} << 16;  // breadth-first: cells made at a time
 
 struct ThreadState {
   std::unique_ptr<CellTest> test;
@@ -69,10 +70,12 @@ class Engine {
           state.test->set_target_width(width);
           return state; }) {}
 
-  // Whether a limit is reached with `total` nodes and `boxes` boxes held; sets stop_ if so.
+  // Whether a limit is reached with `total` nodes and `boxes` solution boxes held (besides the
+  // cells the breadth-first strategy holds); sets stop_ if so.
   bool limit_reached(std::int64_t total, std::int64_t boxes, double elapsed) {
+    const std::int64_t bytes = boxes * box_bytes_ + cells_held_.load(std::memory_order_relaxed) * cell_bytes_;
     if ((options_.max_nodes > 0 && total >= options_.max_nodes) || elapsed >= options_.max_seconds ||
-        boxes * box_bytes_ >= options_.max_memory || (options_.cancel && options_.cancel->load())) {
+        bytes >= options_.max_memory || (options_.cancel && options_.cancel->load())) {
       stop_.store(true);
     }
     return stop_.load();
@@ -151,65 +154,81 @@ class Engine {
     tbb::parallel_invoke([&] { depth_first(std::move(left)); }, [&] { depth_first(std::move(cell)); });
   }
 
-  // The paper's strategy: breadth-first, every coordinate halved at once. A stop reports what is
-  // undecided coarsely rather than box by box: a cell of the previous level whose children were
-  // not all tested is open as a whole (it covers them), and if the stop comes between levels the
-  // cells to be split are open rather than their 2^d children each. So a limit does not wait
-  // for millions of boxes to be listed.
-  void breadth_first(std::vector<Cell> level) {
-    std::vector<Cell> parents;  // the previous level's split cells; parent p's children are level[p * 2^d, ...]
-    while (!level.empty()) {
-      open_now_.store(static_cast<std::int64_t>(level.size()));
-      note_open(static_cast<std::int64_t>(level.size()));
-      boxes_kept_.store(static_cast<std::int64_t>(level.size()) + leaves_so_far());
-      std::vector<Visit> outcome(level.size());
-      tbb::parallel_for(std::size_t{0}, level.size(), [&](std::size_t index) {
-        outcome[index] = visit(level[index], states_.local());
-      });
-      const std::size_t d = level.front().lo.size();
-      const std::size_t fan = std::size_t{1} << d;
-      std::vector<std::size_t> to_split;
-      for (std::size_t index = 0; index < level.size(); ++index) {
-        if (outcome[index] == Visit::kSplit) to_split.push_back(index);
+  // The paper's strategy: breadth-first, every coordinate halved at once. A level is made and
+  // visited a chunk of parents at a time, so that only the cells still to be split are held, not
+  // a whole level of 2^d children each (with the cells' per-signal memory that ran to gigabytes
+  // at m = 50, and allocating it took seconds beyond a time limit), and a limit stops it within a
+  // chunk. A stop reports what is undecided coarsely rather than box by box: a parent whose
+  // children were not all tested is open as a whole (it covers them), as is every parent of a
+  // chunk not yet made, and a tested cell still to be split is open itself. So a limit does not
+  // wait for millions of boxes to be listed.
+  void breadth_first(std::vector<Cell> roots) {
+    std::vector<Box>& open = states_.local().open;
+    std::vector<Cell> to_split;  // the cells of the last level visited that are to be split
+    {
+      note_open(static_cast<std::int64_t>(roots.size()));
+      cells_held_.store(static_cast<std::int64_t>(roots.size()));
+      std::vector<Visit> outcome(roots.size());
+      tbb::parallel_for(std::size_t{0}, roots.size(), [&](std::size_t k) { outcome[k] = visit(roots[k], states_.local()); });
+      for (std::size_t k = 0; k < roots.size(); ++k) {
+        if (stop_.load() && outcome[k] != Visit::kSettled) open.push_back(box_of(roots[k]));
+        if (outcome[k] == Visit::kSplit) to_split.push_back(std::move(roots[k]));
       }
-      // Before the next level is made, if there is one: would it break a limit?
-      if (!to_split.empty() && !stop_.load()) {
-        const auto next_size = static_cast<std::int64_t>(to_split.size() * fan);
-        limit_reached(nodes_so_far(), next_size + leaves_so_far(), elapsed());
-      }
-      if (stop_.load()) {
-        std::vector<Box>& open = states_.local().open;
-        const std::size_t group = parents.empty() ? 1 : fan;  // the roots have no parents
-        for (std::size_t first = 0; first < level.size(); first += group) {
-          bool untested = false;
-          for (std::size_t k = first; k < first + group; ++k) untested = untested || outcome[k] == Visit::kStopped;
-          if (untested && !parents.empty()) {
-            open.push_back(box_of(parents[first / fan]));
-            continue;
-          }
-          for (std::size_t k = first; k < first + group; ++k) {
-            if (outcome[k] != Visit::kSettled) open.push_back(box_of(level[k]));
-          }
+      if (stop_.load()) return;
+    }
+    const std::size_t d = to_split.empty() ? 0 : to_split.front().lo.size();
+    const std::size_t fan = std::size_t{1} << d;
+    const std::size_t chunk = std::max<std::size_t>(1, kChunkCells / fan);  // parents per chunk
+    while (!to_split.empty()) {
+      note_open(static_cast<std::int64_t>(to_split.size() * fan));  // the level, as the paper counts it
+      std::vector<Cell> next;
+      for (std::size_t first = 0; first < to_split.size(); first += chunk) {
+        const std::size_t last = std::min(first + chunk, to_split.size());
+        const std::size_t count = (last - first) * fan;
+        cells_held_.store(static_cast<std::int64_t>(to_split.size() - first + next.size() + count));
+        if (!stop_.load()) limit_reached(nodes_so_far(), leaves_so_far(), elapsed());
+        std::vector<Cell> children;
+        std::vector<Visit> outcome;
+        if (!stop_.load()) {
+          children.resize(count);
+          tbb::parallel_for(std::size_t{0}, last - first, [&](std::size_t p) {
+            const Cell& cell = to_split[first + p];
+            for (std::size_t corner = 0; corner < fan; ++corner) {
+              Cell& child = children[p * fan + corner];
+              child = cell;
+              child.depth = cell.depth + 1;
+              for (std::size_t k = 0; k < d; ++k) {
+                const double middle = 0.5 * (cell.lo[k] + cell.hi[k]);
+                if (corner >> k & 1) child.lo[k] = middle;
+                else child.hi[k] = middle;
+              }
+            }
+          });
+          open_now_.store(static_cast<std::int64_t>(count));
+          outcome.resize(count);
+          tbb::parallel_for(std::size_t{0}, count, [&](std::size_t k) { outcome[k] = visit(children[k], states_.local()); });
         }
-        break;
-      }
-      std::vector<Cell> next(to_split.size() * fan);
-      tbb::parallel_for(std::size_t{0}, to_split.size(), [&](std::size_t p) {
-        const Cell& cell = level[to_split[p]];
-        for (std::size_t corner = 0; corner < fan; ++corner) {
-          Cell& child = next[p * fan + corner];
-          child = cell;
-          child.depth = cell.depth + 1;
-          for (std::size_t k = 0; k < d; ++k) {
-            const double middle = 0.5 * (cell.lo[k] + cell.hi[k]);
-            if (corner >> k & 1) child.lo[k] = middle;
-            else child.hi[k] = middle;
+        if (stop_.load()) {
+          for (const Cell& cell : next) open.push_back(box_of(cell));
+          for (std::size_t p = first; p < to_split.size(); ++p) {
+            const std::size_t from = (p - first) * fan;
+            bool untested = p >= last || outcome.empty();  // its chunk not made, or not all tested
+            for (std::size_t k = from; k < from + fan && !untested; ++k) untested = outcome[k] == Visit::kStopped;
+            if (untested) {
+              open.push_back(box_of(to_split[p]));
+              continue;
+            }
+            for (std::size_t k = from; k < from + fan; ++k) {
+              if (outcome[k] != Visit::kSettled) open.push_back(box_of(children[k]));
+            }
           }
+          return;
         }
-      });
-      parents.clear();
-      for (const std::size_t index : to_split) parents.push_back(std::move(level[index]));
-      level = std::move(next);
+        for (std::size_t k = 0; k < count; ++k) {
+          if (outcome[k] == Visit::kSplit) next.push_back(std::move(children[k]));
+        }
+      }
+      to_split = std::move(next);
     }
   }
 
@@ -250,13 +269,19 @@ class Engine {
     return result;
   }
 
-  void set_box_bytes(std::size_t dims) { box_bytes_ = static_cast<std::int64_t>(2 * dims * sizeof(double) + 64); }
+  // What a solution box and a held cell (with its side's memory) cost: their doubles and about
+  // 32 bytes per allocation besides.
+  void set_sizes(const Cell& cell) {
+    box_bytes_ = static_cast<std::int64_t>(2 * cell.lo.size() * sizeof(double) + 64);
+    cell_bytes_ = static_cast<std::int64_t>(sizeof(Cell) + (2 * cell.lo.size() + cell.witness.size()) * sizeof(double) + 96);
+  }
 
  private:
   const SearchOptions& options_;
   double width_ = 0;
   Clock::time_point start_;
-  std::int64_t box_bytes_ = 0;
+  std::int64_t box_bytes_ = 0, cell_bytes_ = 0;
+  std::atomic<std::int64_t> cells_held_{0};  // breadth-first: the cells a level holds
   std::atomic<bool> stop_{false};
   std::atomic<std::int64_t> nodes_{0};
   std::atomic<std::int64_t> boxes_kept_{0};
@@ -289,7 +314,7 @@ Exploration explore(const std::vector<Cell>& roots, const CellTestFactory& make_
                     double width, int threads, Clock::time_point start) {
   Engine engine(make_test, options, width, start, static_cast<std::int64_t>(roots.size()));
   if (roots.empty()) return engine.collect();
-  engine.set_box_bytes(roots.front().lo.size());
+  engine.set_sizes(roots.front());
   tbb::task_arena arena(threads);
   arena.execute([&] {
     if (options.strategy == SearchStrategy::kPaper) {

@@ -1,7 +1,6 @@
 #include "search/receiver_order.h"
 
 #include "search/pair_bounds.h"
-
 #include "search/refined_inside.h"
 
 #include <tdoa/verify.h>

@@ -510,7 +510,7 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
                       "width may exclude them)";
   }
   int unrefined = 0;
-  for (const SearchCluster& cluster : result.clusters) unrefined += cluster.representative.note == kUnrefinedNote ? 1 : 0;
+  for (const SearchCluster& cluster : result.clusters) unrefined += cluster.representative.note.starts_with(kUnrefinedNote) ? 1 : 0;
   if (unrefined > 0) {
     result.message += "; " + std::to_string(unrefined) + " representative(s) not refined (no time left after the stop)";
   }
