@@ -21,6 +21,11 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kCheckEvery = 64;  // nodes between checks of the limits
 constexpr std::size_t kChunkCells = std::size_t{1} << 16;  // breadth-first: cells made at a time
+// After a stop the solution boxes are sorted and grouped into clusters, about 0.7 us a box on the
+// 2-core machine in 5-D (a jittered m = 10 search stopped at 2 s with 1.2 million boxes ended at
+// 2.9 s): the time limit keeps this much per box in reserve, at most kMostReserve of the limit.
+constexpr double kGroupingSecondsPerBox = 0.5e-6;
+constexpr double kMostReserve = 0.5;
 
 struct ThreadState {
   std::unique_ptr<CellTest> test;
@@ -74,7 +79,8 @@ class Engine {
   // cells the breadth-first strategy holds); sets stop_ if so.
   bool limit_reached(std::int64_t total, std::int64_t boxes, double elapsed) {
     const std::int64_t bytes = boxes * box_bytes_ + cells_held_.load(std::memory_order_relaxed) * cell_bytes_;
-    if ((options_.max_nodes > 0 && total >= options_.max_nodes) || elapsed >= options_.max_seconds ||
+    const double reserve = std::min(kMostReserve * options_.max_seconds, kGroupingSecondsPerBox * static_cast<double>(boxes));
+    if ((options_.max_nodes > 0 && total >= options_.max_nodes) || elapsed >= options_.max_seconds - reserve ||
         bytes >= options_.max_memory || (options_.cancel && options_.cancel->load())) {
       stop_.store(true);
     }
