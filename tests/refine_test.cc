@@ -35,14 +35,19 @@ TEST(Refine, ConvergesOnExactData) {
   }
 }
 
-// With a bound on the sources' distance from receiver 1, both refinements keep every source within
-// it; without one, the farthest source of these data lies beyond it.
-TEST(Refine, SourcesStayWithinTheirBound) {
+// Jittered data whose unbounded least-squares fit takes sources outwards.
+Simulation twelve_jittered_signals() {
   SimulationOptions options;
   options.signals = 12;
   options.seed = 7;
   options.uniform_noise = 5e-4;
-  const Simulation s = simulate(options);
+  return simulate(options);
+}
+
+// With a bound on the sources' distance from receiver 1, both refinements keep every source within
+// it; without one, the farthest source of these data lies beyond it.
+TEST(Refine, SourcesStayWithinTheirBound) {
+  const Simulation s = twelve_jittered_signals();
   const Configuration truth = to_gauge_frame(s.truth);
   const auto farthest = [](const Configuration& c) {
     return (c.sources.colwise() - c.receivers.col(0)).colwise().norm().maxCoeff();
@@ -68,11 +73,7 @@ TEST(Refine, SourcesStayWithinTheirBound) {
 // With a diameter, both refinements keep every source within it of every receiver (and within
 // the bound about receiver 1 as well); without one, a source of these data lies beyond it.
 TEST(Refine, SourcesStayWithinTheDiameterOfEveryReceiver) {
-  SimulationOptions options;
-  options.signals = 12;
-  options.seed = 7;
-  options.uniform_noise = 5e-4;
-  const Simulation s = simulate(options);
+  const Simulation s = twelve_jittered_signals();
   const Configuration truth = to_gauge_frame(s.truth);
   const auto farthest = [](const Configuration& c) {  // the largest source-receiver distance
     double largest = 0;
