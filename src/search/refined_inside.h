@@ -1,5 +1,5 @@
-// Where a refined configuration may stay: the one condition shared by the search's
-// representatives and eps auto's minimax tightening.
+// Where a refined configuration may stay (the one condition shared by the search's
+// representatives and eps auto's minimax tightening), and the verdict on a reported one.
 #pragma once
 
 #include <tdoa/configuration.h>
@@ -30,10 +30,11 @@ inline bool within_diameter(const Configuration& c, double diameter, double widt
 }
 
 // Whether search coordinates x lie in `region` (within `width`), every source within the extent
-// of c's first receiver (the one the search put at the origin) and, given a diameter, its points
-// within it (within_diameter): refinement can otherwise push a source out towards infinity, or beyond the
-// diameter from another receiver, where the search never looked (a configuration out there,
-// even one that explains the data, is not one the search's clusters speak for).
+// of c's first receiver (the one the search put at the origin) and, given a diameter, every
+// receiver and source within it of every receiver (within_diameter): refinement can otherwise
+// push a source out towards infinity, or beyond the diameter from another receiver, where the
+// search never looked (a configuration out there, even one that explains the data, is not one
+// the search's clusters speak for).
 inline bool refined_inside(const Eigen::VectorXd& x, const Configuration& c, const Box& region, double extent,
                            double width, double diameter = std::numeric_limits<double>::infinity()) {
   const bool sources_inside =
@@ -47,7 +48,7 @@ inline constexpr const char* kBeyondDiameterNote =
     "explains the data at eps, but a source or receiver lies farther than the diameter from a receiver, which the search ruled out";
 
 // Checks a solution against the exact inequalities at the search's eps: verified only if it
-// passes and, where the search had a diameter, keeps every two points within it (else noted).
+// passes and, where the search had a diameter, is within_diameter (else noted).
 // Every verdict on a reported configuration goes through here, also after it is moved back to
 // the instance's receiver order or emission times.
 inline void judge_solution(const Instance& instance, const SearchResult& result, Solution* solution) {
