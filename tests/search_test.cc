@@ -1806,9 +1806,9 @@ TEST(ReceiverSearch, StoppedPaperStrategyReportsFewOpenCellsThatCoverTheTruth) {
 }
 
 // The memory limit counts what a breadth-first level holds: each cell to be split with its
-// per-signal memory (at m = 20 about 1.9 kB, where a bare box of 5 coordinates takes 144 bytes).
-// A limit of 4 MB stops the paper strategy once a level holds about 2,000 such cells, and what it
-// leaves still covers the truth.
+// per-signal memory (at m = 20, without the narrowing's slots, about 750 bytes, where a bare box of
+// 5 coordinates takes 144). A limit of 2 MB stops the paper strategy once a level holds about
+// 2,800 such cells, and what it leaves still covers the truth.
 TEST(ReceiverSearch, PaperStrategyStopsAtTheMemoryItsCellsHold) {
   const Simulation s = twenty_signals(20085);
   SearchOptions options;
@@ -1817,13 +1817,13 @@ TEST(ReceiverSearch, PaperStrategyStopsAtTheMemoryItsCellsHold) {
   options.strategy = SearchStrategy::kPaper;
   options.keep_boxes = true;
   options.max_nodes = 200000;
-  options.max_memory = 4 << 20;
+  options.max_memory = 2 << 20;
   const SearchResult result = search_receivers(s.instance, options);
   ASSERT_EQ(result.status, SearchStatus::kIncomplete);
-  // (865 nodes here; counting bare boxes, it ran to 27,201.)
-  EXPECT_LT(result.nodes, 5000) << result.brief_report();
+  // (865 nodes here; counting bare boxes of 144 bytes, it ran to 4,417.)
+  EXPECT_LT(result.nodes, 2000) << result.brief_report();
   EXPECT_TRUE(encloses(result, truth_coordinates(s.instance, result, s.truth)));
-  options.max_memory = 64 << 20;  // room for about 30,000 cells: the search goes further
+  options.max_memory = 64 << 20;  // room for about 90,000 cells: the search goes further
   const SearchResult roomier = search_receivers(s.instance, options);
   EXPECT_GT(roomier.nodes, result.nodes) << roomier.brief_report();
 }

@@ -100,12 +100,14 @@ class BandReceiverSide : public Side {
     cell.hi.assign(static_cast<std::size_t>(2 * n_ - 3), r);
     cell.lo[0] = 0;  // receiver 2 on the positive x-axis
     if (n_ >= 3) cell.lo[2] = 0;  // receiver 3 in the upper half plane
-    // Per signal: the direction last found feasible; then its source region (alpha_lo NaN: none yet)
-    // and the cell radius at which the cones enclosed it.
+    // Per signal: the direction last found feasible; then, where cells are narrowed, its source
+    // region (alpha_lo NaN: none yet) and the cell radius at which the cones enclosed it (a search
+    // that does not narrow leaves them out: every cell and child carries them, and a
+    // breadth-first level holds millions of cells).
     cell.witness.assign(signals_.size(), 0.5);
-    cell.witness.resize((1 + kRegionSlots) * signals_.size(), std::nan(""));
+    cell.witness.resize((1 + region_slots()) * signals_.size(), std::nan(""));
     // Then per signal the source its test found last (x, y; NaN: none).
-    cell.witness.resize((3 + kRegionSlots) * signals_.size(), std::nan(""));
+    cell.witness.resize((3 + region_slots()) * signals_.size(), std::nan(""));
     // Last, the radius below which narrowing is tried next (it backs off where it gains nothing).
     cell.witness.push_back(kNarrowBelow * problem_.extent);
     return cell;
@@ -146,6 +148,8 @@ class BandReceiverSide : public Side {
   int n() const { return n_; }
   bool narrows() const { return options_.narrow; }
   bool narrows_persistently() const { return options_.narrow_persistently; }
+  // Doubles per signal in a cell's witness for its source region: only where cells are narrowed.
+  std::size_t region_slots() const { return narrows() ? kRegionSlots : 0; }
   bool smears() const { return options_.smear; }
 
  private:
@@ -190,7 +194,7 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
   for (std::size_t k = 0; k < m; ++k) {
     const std::size_t j = order_[k];
     const Verdict verdict =
-        tester_.test(signals[j], boxes_, &cell.witness[j], &cell.witness[(1 + kRegionSlots) * m + 2 * j]);
+        tester_.test(signals[j], boxes_, &cell.witness[j], &cell.witness[(1 + side_.region_slots()) * m + 2 * j]);
     if (smears && verdict == Verdict::kFeasible) {
       sources_[2 * j] = tester_.last_source_x(), sources_[2 * j + 1] = tester_.last_source_y();
     }
