@@ -45,8 +45,7 @@ void tighten_representatives(const Instance& instance, SearchResult* result) {
     // The extent is measured from the receiver the search put at the origin.
     if (!search::refined_inside(search_variables_of(instance, *result, tight),
                                 search::receivers_in_order(tight, result->receiver_order), cluster.hull,
-                                result->extent, result->width,
-                                result->diameter.value_or(std::numeric_limits<double>::infinity()))) {
+                                *result)) {
       continue;
     }
     const VerifyReport report = verify_configuration(instance, tight, result->eps);

@@ -29,19 +29,25 @@ inline bool within_diameter(const Configuration& c, double diameter, double widt
   return true;
 }
 
-// Whether search coordinates x lie in `region` (within `width`), every source within the extent
-// of c's first receiver (the one the search put at the origin) and, given a diameter, every
-// receiver and source within it of every receiver (within_diameter): refinement can otherwise
-// push a source out towards infinity, or beyond the diameter from another receiver, where the
-// search never looked (a configuration out there, even one that explains the data, is not one
-// the search's clusters speak for).
-inline bool refined_inside(const Eigen::VectorXd& x, const Configuration& c, const Box& region, double extent,
-                           double width, double diameter = std::numeric_limits<double>::infinity()) {
+// The diameter the search assumed, or infinity.
+inline double scene_diameter(const SearchResult& result) {
+  return result.diameter.value_or(std::numeric_limits<double>::infinity());
+}
+
+// Whether search coordinates x lie in `region` (within the search's width), every source within
+// the search's extent of c's first receiver (the one the search put at the origin) and, given a
+// diameter, every receiver and source within it of every receiver (within_diameter): refinement
+// can otherwise push a source out towards infinity, or beyond the diameter from another receiver,
+// where the search never looked (a configuration out there, even one that explains the data, is
+// not one the search's clusters speak for).
+inline bool refined_inside(const Eigen::VectorXd& x, const Configuration& c, const Box& region,
+                           const SearchResult& result) {
+  const double width = result.width;
   const bool sources_inside =
       c.sources.size() == 0 ||
-      (c.sources.colwise() - c.receivers.col(0)).colwise().norm().maxCoeff() <= extent * (1 + 1e-9) + width;
+      (c.sources.colwise() - c.receivers.col(0)).colwise().norm().maxCoeff() <= result.extent * (1 + 1e-9) + width;
   return x.allFinite() && sources_inside && ((x - region.lower).array() >= -width).all() &&
-         ((region.upper - x).array() >= -width).all() && within_diameter(c, diameter, width);
+         ((region.upper - x).array() >= -width).all() && within_diameter(c, scene_diameter(result), width);
 }
 
 inline constexpr const char* kBeyondDiameterNote =
@@ -55,9 +61,7 @@ inline void judge_solution(const Instance& instance, const SearchResult& result,
   const VerifyReport report = verify_configuration(instance, solution->configuration, result.eps);
   solution->max_residual = report.max_residual;
   solution->verified = report.pass;
-  if (report.pass && !within_diameter(solution->configuration,
-                                      result.diameter.value_or(std::numeric_limits<double>::infinity()),
-                                      result.width)) {
+  if (report.pass && !within_diameter(solution->configuration, scene_diameter(result), result.width)) {
     solution->verified = false;
     if (solution->note.find(kBeyondDiameterNote) == std::string::npos) {
       solution->note += (solution->note.empty() ? "" : "; ") + std::string(kBeyondDiameterNote);

@@ -161,9 +161,9 @@ constexpr int kReseedRounds = 3;
 // inside it lies close by.
 Solution represent(const Instance& instance, const search::Side& side, const Box& box, const Box& region,
                    const SearchResult& result) {
-  const double diameter = result.diameter.value_or(std::numeric_limits<double>::infinity());
+  const double diameter = search::scene_diameter(result);
   const auto within = [&](const Configuration& c) {
-    return search::refined_inside(side.coordinates(c), c, region, result.extent, result.width, diameter);
+    return search::refined_inside(side.coordinates(c), c, region, result);
   };
   const Configuration start = to_gauge_frame(side.start(box));
   Configuration refined = start;
