@@ -159,85 +159,77 @@ bool boxes_explain(const SignalData& signal, const std::vector<ReceiverBox>& box
       [range](std::size_t k) { return range[k]; }, eps_len, reach, x, y);
 }
 
-// Offsets from receiver k's box (x_lo, x_hi, y_lo, y_hi from box(k) on) to (x, y): to its
-// nearest point (nx, ny) and from its farthest corner (fx, fy), and the lengths of both, for
-// k < count; two receivers per packed SSE2 instruction, the same doubles as kernel::box_offsets
-// and kernel::two_roots.
-struct BoxOffsets {
-  double nx, ny, fx, fy, near, far;
-};
+// The least and greatest distances from (x, y) to receiver k's box (x_lo, x_hi, y_lo, y_hi from
+// box(k) on), for k < count: two receivers per packed SSE2 instruction, the same doubles as
+// box_reach (and as kernel::box_offsets with kernel::two_roots).
 template <class BoxOf>
-void box_offsets_all(std::size_t count, const BoxOf& box, double x, double y, BoxOffsets* out) {
+void box_reach_all(std::size_t count, const BoxOf& box, double x, double y, double* near, double* far) {
   std::size_t k = 0;
 #if defined(__SSE2__)
   const __m128d px = _mm_set1_pd(x), py = _mm_set1_pd(y);
   for (; k + 1 < count; k += 2) {
-    const kernel::BoxLanes boxes = kernel::box_lanes(box(k), box(k + 1));
-    const __m128d x_lo = boxes.x_lo, x_hi = boxes.x_hi, y_lo = boxes.y_lo, y_hi = boxes.y_hi;
-    const __m128d nx = _mm_sub_pd(px, _mm_min_pd(_mm_max_pd(px, x_lo), x_hi));
-    const __m128d ny = _mm_sub_pd(py, _mm_min_pd(_mm_max_pd(py, y_lo), y_hi));
-    // The farther corner: x_lo where x - x_lo > x_hi - x, else x_hi.
-    const __m128d low_x = _mm_cmpgt_pd(_mm_sub_pd(px, x_lo), _mm_sub_pd(x_hi, px));
-    const __m128d low_y = _mm_cmpgt_pd(_mm_sub_pd(py, y_lo), _mm_sub_pd(y_hi, py));
-    const __m128d fx = _mm_sub_pd(px, _mm_or_pd(_mm_and_pd(low_x, x_lo), _mm_andnot_pd(low_x, x_hi)));
-    const __m128d fy = _mm_sub_pd(py, _mm_or_pd(_mm_and_pd(low_y, y_lo), _mm_andnot_pd(low_y, y_hi)));
-    const __m128d near = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(nx, nx), _mm_mul_pd(ny, ny)));
-    const __m128d far = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(fx, fx), _mm_mul_pd(fy, fy)));
-    alignas(16) double lanes[6][2];
-    _mm_store_pd(lanes[0], nx), _mm_store_pd(lanes[1], ny), _mm_store_pd(lanes[2], fx);
-    _mm_store_pd(lanes[3], fy), _mm_store_pd(lanes[4], near), _mm_store_pd(lanes[5], far);
-    for (int lane = 0; lane < 2; ++lane) {
-      out[k + static_cast<std::size_t>(lane)] = {lanes[0][lane], lanes[1][lane], lanes[2][lane],
-                                                 lanes[3][lane], lanes[4][lane], lanes[5][lane]};
-    }
+    __m128d n, f;
+    kernel::box_distances(kernel::box_lanes(box(k), box(k + 1)), px, px, py, py, &n, &f);
+    _mm_storeu_pd(near + k, n), _mm_storeu_pd(far + k, f);
   }
 #endif
   for (; k < count; ++k) {
     const double* r = box(k);
-    BoxOffsets& o = out[k];
-    kernel::box_offsets(r[0], r[1], r[2], r[3], x, y, &o.nx, &o.ny, &o.fx, &o.fy);
-    kernel::two_roots(o.fx * o.fx + o.fy * o.fy, o.nx * o.nx + o.ny * o.ny, &o.far, &o.near);
+    box_reach(r[0], r[1], r[2], r[3], x, y, &near[k], &far[k]);
   }
 }
 
 // How far the source (x, y) is from explaining the signal with the exact condition: the latest
 // earliest emission less the earliest latest one, or where larger how far the source is beyond
 // `reach` of a receiver's box (at most 0: it explains it), and the gradient of that in (x, y)
-// (from the receivers that set it, the first on ties; zero where it is not smooth).
+// (from the receivers that set it, the first on ties; zero where it is not smooth). Only the
+// distances are taken for every receiver; the offsets behind the gradient only for those that
+// set it (the same doubles: kernel::box_offsets).
 double emission_gap(const SignalData& signal, const std::vector<ReceiverBox>& boxes, double eps_len, double reach,
                     double x, double y, double* gx, double* gy) {
   const std::size_t count = signal.heard.size();
   constexpr std::size_t kOnStack = 32;
-  BoxOffsets on_stack[kOnStack];
-  std::vector<BoxOffsets> on_heap(count > kOnStack ? count : 0);
-  BoxOffsets* offsets = count > kOnStack ? on_heap.data() : on_stack;
+  double near_on_stack[kOnStack], far_on_stack[kOnStack];
+  std::vector<double> on_heap(count > kOnStack ? 2 * count : 0);
+  double* near = count > kOnStack ? on_heap.data() : near_on_stack;
+  double* far = count > kOnStack ? on_heap.data() + count : far_on_stack;
   const int* heard = signal.heard.data();
-  box_offsets_all(
-      count, [&boxes, heard](std::size_t k) { return &boxes[static_cast<std::size_t>(heard[k])].x_lo; }, x, y,
-      offsets);
+  const auto box_of = [&boxes, heard](std::size_t k) { return &boxes[static_cast<std::size_t>(heard[k])].x_lo; };
+  box_reach_all(count, box_of, x, y, near, far);
   double latest = -kernel::kInfinity, earliest = kernel::kInfinity, beyond = -kernel::kInfinity;
   std::size_t late = 0, early = 0, far_out = 0;
   for (std::size_t k = 0; k < count; ++k) {
-    const BoxOffsets& o = offsets[k];
-    const double lower = signal.range[k] - eps_len - std::min(o.far, reach);
-    const double upper = signal.range[k] + eps_len - o.near;
+    const double lower = signal.range[k] - eps_len - std::min(far[k], reach);
+    const double upper = signal.range[k] + eps_len - near[k];
     if (lower > latest) latest = lower, late = k;
     if (upper < earliest) earliest = upper, early = k;
-    if (o.near - reach > beyond) beyond = o.near - reach, far_out = k;
+    if (near[k] - reach > beyond) beyond = near[k] - reach, far_out = k;
   }
   // Unit vectors from the receivers' nearest points and farthest corners to the source, where
   // the distance moves with it (not where it is capped at the reach).
   const auto away = [](double dx, double dy, double length, double* ux, double* uy) {
     *ux = length > 0 ? dx / length : 0, *uy = length > 0 ? dy / length : 0;
   };
+  // Receiver k's offsets from its nearest point (nearest = true) or its farthest corner.
+  const auto offset = [&box_of, x, y](std::size_t k, bool nearest, double* dx, double* dy) {
+    const double* r = box_of(k);
+    double nx, ny, fx, fy;
+    kernel::box_offsets(r[0], r[1], r[2], r[3], x, y, &nx, &ny, &fx, &fy);
+    *dx = nearest ? nx : fx, *dy = nearest ? ny : fy;
+  };
+  double dx, dy;
   if (beyond > 0 && beyond > latest - earliest) {
-    away(offsets[far_out].nx, offsets[far_out].ny, offsets[far_out].near, gx, gy);
+    offset(far_out, true, &dx, &dy);
+    away(dx, dy, near[far_out], gx, gy);
     return beyond;
   }
   double late_x = 0, late_y = 0, early_x, early_y;
-  const BoxOffsets& l = offsets[late];
-  if (!(l.far > reach)) away(l.fx, l.fy, l.far, &late_x, &late_y);
-  away(offsets[early].nx, offsets[early].ny, offsets[early].near, &early_x, &early_y);
+  if (!(far[late] > reach)) {
+    offset(late, false, &dx, &dy);
+    away(dx, dy, far[late], &late_x, &late_y);
+  }
+  offset(early, true, &dx, &dy);
+  away(dx, dy, near[early], &early_x, &early_y);
   *gx = early_x - late_x, *gy = early_y - late_y;
   return latest - earliest;
 }
