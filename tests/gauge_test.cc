@@ -27,12 +27,13 @@ TEST(Gauge, PlacesTheFirstReceiversAsDocumented) {
     for (int trial = 0; trial < 20; ++trial) {
       const Configuration c = random_configuration(dim, 5, 6);
       const Configuration g = to_gauge_frame(c);
-      EXPECT_NEAR(g.receivers.col(0).norm(), 0, 1e-12);
+      // Exactly: the coordinates the gauge fixes are zeros, not rounding noise.
+      EXPECT_EQ(g.receivers.col(0).norm(), 0);
       EXPECT_GT(g.receivers(0, 1), 0);
-      EXPECT_NEAR(g.receivers.col(1).tail(dim - 1).norm(), 0, 1e-12);
+      EXPECT_EQ(g.receivers.col(1).tail(dim - 1).norm(), 0);
       EXPECT_GE(g.receivers(1, 2), 0);
       if (dim == 3) {
-        EXPECT_NEAR(g.receivers(2, 2), 0, 1e-12);
+        EXPECT_EQ(g.receivers(2, 2), 0);
         EXPECT_GE(g.receivers(2, 3), 0);
       }
       // A Euclidean transform: every distance and the emission times are kept.
@@ -51,7 +52,8 @@ TEST(Gauge, DegenerateReceiversStillGiveAnOrthogonalFrame) {
   c.receivers.col(3) = c.receivers.col(0) + 2 * Eigen::Vector2d(0.3, -0.4);     // collinear
   const Configuration g = to_gauge_frame(c);
   EXPECT_NEAR(g.receivers(0, 2), 0.5, 1e-12);  // the first receiver that defines a direction
-  EXPECT_NEAR(g.receivers(1, 2), 0, 1e-12);
+  EXPECT_EQ(g.receivers(1, 2), 0);
+  EXPECT_EQ(g.receivers(1, 1), 0);  // coincident with receiver 1: exactly at the origin
   EXPECT_LT(compare_configurations(g, c).receiver_max, 1e-12);
 }
 

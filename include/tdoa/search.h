@@ -185,8 +185,9 @@ Eigen::VectorXd search_variables_of(const Instance& instance, const SearchResult
                                     const Configuration& configuration);
 
 // Which side auto picks: the one with fewer search dimensions (receivers 2n - 3; senders 2m - 3,
-// plus m emission times for TDOA); on a tie the side whose per-point tests see more entries per
-// unknown (missing entries weaken them). `reason` says so in one line.
+// plus for TDOA the 2 coordinates of the receiver whose arrival times bound the emission times);
+// on a tie the side whose per-point tests see more entries per unknown (missing entries weaken
+// them). `reason` says so in one line, without naming the side chosen (that is `side`).
 struct SideChoice {
   SearchSide side = SearchSide::kReceivers;
   std::string reason;

@@ -600,7 +600,7 @@ SideChoice choose_side(const Instance& instance) {
   }
   int missing = 0;
   for (int j = 0; j < instance.num_signals(); ++j) missing += instance.num_receivers() - instance.num_heard(j);
-  choice.reason = std::string(to_string(choice.side)) + ": receivers would search " + std::to_string(r) +
+  choice.reason = "receivers would search " + std::to_string(r) +
                   " dimensions (2n-3), senders " + std::to_string(s) +
                   (instance.mode == Mode::kTdoa ? " (2m-3, and 2 for the receiver that bounds the emission times)"
                                                 : " (2m-3)");

@@ -24,7 +24,7 @@ bool SearchResult::reordered() const {
 std::string SearchResult::brief_report() const {
   std::string report = std::string(to_string(status)) + ": " + message + "\n";
   report += "  side " + std::string(to_string(side)) + " (" + std::to_string(variables.size()) + " dimensions)";
-  report += side_reason.empty() ? "\n" : ", chosen: " + side_reason + "\n";
+  report += side_reason.empty() ? "\n" : ", chosen automatically: " + side_reason + "\n";
   if (reordered() && receiver_order.size() >= 3) {
     const auto label = [this](std::size_t k) { return std::to_string(receiver_order[k] + 1); };
     report += "  boxes in the gauge of receiver " + label(0) + " at the origin, " + label(1) + " on the x-axis, " +

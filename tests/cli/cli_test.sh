@@ -171,7 +171,7 @@ expect 2 "works in the plane" -- "$tdoa" solve "$data/room.csv" -q
 expect 2 "eps takes a number" -- "$tdoa" solve "$data/unit-disc.csv" --eps fast -q
 
 # The sender side: TOA with 8 receivers and 4 signals; auto picks the senders and says why.
-expect 0 "chosen: senders: receivers would search 13 dimensions" -- "$tdoa" solve "$data/toa-few-signals.csv" -q -o "$work/toa.json"
+expect 0 "side senders \\(5 dimensions\\), chosen automatically: receivers would search 13 dimensions" -- "$tdoa" solve "$data/toa-few-signals.csv" -q -o "$work/toa.json"
 expect 0 '"box_variables"' -- cat "$work/toa.json"
 expect 0 "^PASS" -- "$tdoa" verify "$data/toa-few-signals.csv" "$work/toa.json"
 expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/toa.json" "$data/toa-few-signals.truth.json" --max-error 1e-6
