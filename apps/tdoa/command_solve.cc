@@ -248,6 +248,10 @@ Run add_solve_command(CLI::App& app) {
         std::cout << "no verified solution\n";
         return static_cast<int>(ExitCode::kIncomplete);
       }
+      // The solution is a representative that explains the data at eps_hi; its search ran at an
+      // eps of its own, which sets what its clusters and boxes enclose.
+      std::cout << "  the solution below: the representative that set that bound, found by the search at eps "
+                << exact(result.eps) << " " << unit << " (its clusters enclose every configuration within that eps)\n";
     }
     print_summary(instance, result);
     if (!a->out.empty()) {

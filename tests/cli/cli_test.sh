@@ -151,6 +151,9 @@ expect 0 '"note": "best so far' -- cat "$work/partial.json"
 # eps auto on exact data: verified at rounding level, and nothing below it can be proven: exit 5.
 expect 5 "^eps auto: NOT bracketed: at eps [0-9.e-]* the search neither excluded nor verified" -- \
   "$tdoa" solve "$data/unit-disc.csv" --eps auto --width 1e-3 -q
+# ... and says which search the solution and its clusters come from (not a search at eps_hi).
+expect 5 "^  the solution below: the representative that set that bound, found by the search at eps 1e-09 s" -- \
+  "$tdoa" solve "$data/unit-disc.csv" --eps auto --width 1e-3 -q
 # eps auto on jittered data writes its bracket with the result (exit 0 if closed, 5 if a limit
 # left it wider; either way eps_lo < eps_hi, both proven).
 expect 0 "wrote" -- "$tdoa" simulate -m 8 --seed 8001 --uniform-noise 5e-4 -o "$work/jitter8"
