@@ -21,10 +21,12 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kCheckEvery = 64;  // nodes between checks of the limits
 constexpr std::size_t kChunkCells = std::size_t{1} << 16;  // breadth-first: cells made at a time
-// After a stop the solution boxes are sorted and grouped into clusters, about 0.7 us a box on the
-// 2-core machine in 5-D (a jittered m = 10 search stopped at 2 s with 1.2 million boxes ended at
-// 2.9 s): the time limit keeps this much per box in reserve, at most kMostReserve of the limit.
-constexpr double kGroupingSecondsPerBox = 0.5e-6;
+// After a stop the solution boxes are sorted and grouped into clusters and the result is
+// written: 0.86 us a box on the 2-core machine (2.7 million boxes of a stopped degenerate 5-D
+// search, 2 threads: sorting 0.8 s, grouping 1.2 s, the rest 0.3 s; 0.7 us in a jittered m = 10
+// search with 1.2 million), and the machine's speed varies by 1.5 times: the time limit keeps
+// this much per box in reserve, at most kMostReserve of the limit.
+constexpr double kGroupingSecondsPerBox = 1.0e-6;
 constexpr double kMostReserve = 0.5;
 
 struct ThreadState {
