@@ -1623,6 +1623,35 @@ TEST(ReceiverSearch, CountsTheMostOpenCells) {
   EXPECT_LT(breadth_first.max_open, breadth_first.nodes);
 }
 
+// The progress reports (what `tdoa solve` prints on a terminal): nodes and time only grow, the
+// cells still to test are counted (depth-first: the siblings pending along the paths;
+// breadth-first: what the level has left), and no report comes after the search's own count.
+TEST(ReceiverSearch, ReportsProgress) {
+  const Instance instance = read_instance(std::string(TDOA_DATA_DIR) + "/unit-disc.csv");
+  for (const SearchStrategy strategy : {SearchStrategy::kDefault, SearchStrategy::kPaper}) {
+    std::vector<SearchProgress> reports;
+    SearchOptions options;
+    options.width = 1e-3;
+    options.threads = 1;
+    options.strategy = strategy;
+    options.progress_interval = 0;  // every check of the limits
+    options.progress = [&reports](const SearchProgress& p) { reports.push_back(p); };
+    const SearchResult result = search_receivers(instance, options);
+    ASSERT_GE(reports.size(), 10u);
+    for (std::size_t k = 0; k < reports.size(); ++k) {
+      EXPECT_GT(reports[k].nodes, 0);
+      EXPECT_LE(reports[k].nodes, result.nodes);
+      EXPECT_GE(reports[k].open_cells, 1);
+      EXPECT_LE(reports[k].open_cells, result.max_open);
+      EXPECT_GT(reports[k].smallest_width, 0);
+      if (k == 0) continue;
+      EXPECT_GE(reports[k].nodes, reports[k - 1].nodes);
+      EXPECT_GE(reports[k].seconds, reports[k - 1].seconds);
+      EXPECT_LE(reports[k].smallest_width, reports[k - 1].smallest_width);
+    }
+  }
+}
+
 // Absolute clock readings: each signal's times 1.7e9 s and more. The search works on times relative
 // to each signal's first arrival, so it needs no more nodes than on the same data near zero, finds
 // the same cluster, and reports emission times on the original clock that verify.

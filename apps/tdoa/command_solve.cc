@@ -210,9 +210,10 @@ Run add_solve_command(CLI::App& app) {
     options.cancel = &interrupted;
     if (!a->quiet && ::isatty(STDERR_FILENO)) {
       options.progress = [](const SearchProgress& p) {
-        std::fprintf(stderr, "\r  %.1f s: %lld nodes (%.0f/s), %lld solution boxes, width %.3g   ",
+        std::fprintf(stderr, "\r  %.1f s: %lld nodes (%.0f/s), %lld open, %lld solution boxes, width %.3g   ",
                      p.seconds, static_cast<long long>(p.nodes), static_cast<double>(p.nodes) / p.seconds,
-                     static_cast<long long>(p.solution_boxes), p.smallest_width);
+                     static_cast<long long>(p.open_cells), static_cast<long long>(p.solution_boxes),
+                     p.smallest_width);
         std::fflush(stderr);
       };
     }

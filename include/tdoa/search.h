@@ -72,6 +72,7 @@ struct SearchProgress {
   std::int64_t solution_boxes = 0;
   double seconds = 0;
   double smallest_width = 0;  // the narrowest box examined so far (L-infinity radius)
+  std::int64_t open_cells = 0;  // cells to test: made and not yet tested (breadth-first: the level's)
 };
 
 struct SearchOptions {

@@ -107,6 +107,7 @@ class Engine {
         progress.solution_boxes = boxes_kept_.load();
         progress.seconds = elapsed;
         progress.smallest_width = state.smallest;
+        progress.open_cells = open_now_.load(std::memory_order_relaxed);
         options_.progress(progress);
       }
     }
@@ -212,7 +213,8 @@ class Engine {
               }
             }
           });
-          open_now_.store(static_cast<std::int64_t>(count));
+          // What the level still has to test, this chunk's cells and those of the chunks after it.
+          open_now_.store(static_cast<std::int64_t>((to_split.size() - first) * fan));
           outcome.resize(count);
           tbb::parallel_for(std::size_t{0}, count, [&](std::size_t k) { outcome[k] = visit(children[k], states_.local()); });
         }

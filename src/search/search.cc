@@ -366,6 +366,13 @@ Resolution resolve_unverified(const Instance& instance, const search::Side& side
       }
       SearchOptions limited = options;
       limited.max_nodes = budget;
+      if (options.progress) {  // the count goes on from the nodes searched so far
+        const std::int64_t before = result->nodes;
+        limited.progress = [&options, before](SearchProgress p) {
+          p.nodes += before;
+          options.progress(p);
+        };
+      }
       const search::Exploration fine = search::explore(
           roots, [&side] { return side.make_test(); }, limited, width, result->threads, started);
       budget -= fine.nodes;
