@@ -1749,10 +1749,19 @@ TEST(ReceiverSearch, NodeLimitGivesIncompleteWithOpenCells) {
   const SearchResult result = search_receivers(instance, options);
   EXPECT_EQ(result.status, SearchStatus::kIncomplete);
   EXPECT_FALSE(result.open.empty());
+  // The message names the limit that stopped it.
+  EXPECT_EQ(result.message.rfind("stopped by the node limit (2000 nodes)", 0), 0u) << result.message;
   std::atomic<bool> cancel{true};
   options.max_nodes = 0;
   options.cancel = &cancel;
-  EXPECT_EQ(search_receivers(instance, options).status, SearchStatus::kIncomplete);
+  const SearchResult cancelled = search_receivers(instance, options);
+  EXPECT_EQ(cancelled.status, SearchStatus::kIncomplete);
+  EXPECT_EQ(cancelled.message.rfind("stopped on request", 0), 0u) << cancelled.message;
+  options.cancel = nullptr;
+  options.max_seconds = 1e-6;  // the first check of the limits stops it
+  const SearchResult timed = search_receivers(instance, options);
+  EXPECT_EQ(timed.status, SearchStatus::kIncomplete);
+  EXPECT_EQ(timed.message.rfind("stopped by the time limit (1e-06 s)", 0), 0u) << timed.message;
 }
 
 // A stopped search whose clusters do not verify (or which has none yet) offers the best fit it

@@ -82,8 +82,14 @@ class Engine {
   bool limit_reached(std::int64_t total, std::int64_t boxes, double elapsed) {
     const std::int64_t bytes = boxes * box_bytes_ + cells_held_.load(std::memory_order_relaxed) * cell_bytes_;
     const double reserve = std::min(kMostReserve * options_.max_seconds, kGroupingSecondsPerBox * static_cast<double>(boxes));
-    if ((options_.max_nodes > 0 && total >= options_.max_nodes) || elapsed >= options_.max_seconds - reserve ||
-        bytes >= options_.max_memory || (options_.cancel && options_.cancel->load())) {
+    StopCause cause = StopCause::kNone;
+    if (options_.cancel && options_.cancel->load()) cause = StopCause::kCancel;
+    else if (options_.max_nodes > 0 && total >= options_.max_nodes) cause = StopCause::kNodes;
+    else if (bytes >= options_.max_memory) cause = StopCause::kMemory;
+    else if (elapsed >= options_.max_seconds - reserve) cause = StopCause::kTime;
+    if (cause != StopCause::kNone) {
+      StopCause none = StopCause::kNone;
+      cause_.compare_exchange_strong(none, cause);
       stop_.store(true);
     }
     return stop_.load();
@@ -276,6 +282,7 @@ class Engine {
     sort_boxes(result.open);
     result.max_open = max_open_.load();
     result.stopped = stop_.load();
+    result.cause = cause_.load();
     return result;
   }
 
@@ -293,6 +300,7 @@ class Engine {
   std::int64_t box_bytes_ = 0, cell_bytes_ = 0;
   std::atomic<std::int64_t> cells_held_{0};  // breadth-first: the cells a level holds
   std::atomic<bool> stop_{false};
+  std::atomic<StopCause> cause_{StopCause::kNone};
   std::atomic<std::int64_t> nodes_{0};
   std::atomic<std::int64_t> boxes_kept_{0};
   std::atomic<double> last_report_{0};

@@ -42,11 +42,15 @@ class CellTest {
   virtual void set_target_width(double /*width*/) {}
 };
 
+// What stopped an exploration (the first that a thread saw, where several apply).
+enum class StopCause : char { kNone, kTime, kNodes, kMemory, kCancel };
+
 struct Exploration {
   std::vector<Box> leaves;      // solution boxes (radius <= width), sorted
   std::vector<Box> open;        // cells left undecided by a stop, sorted
   std::int64_t nodes = 0, uncertified = 0, max_open = 0;
   bool stopped = false;         // a limit or a cancel request ended it
+  StopCause cause = StopCause::kNone;
 };
 
 using CellTestFactory = std::function<std::unique_ptr<CellTest>()>;

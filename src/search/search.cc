@@ -212,6 +212,20 @@ Solution represent(const Instance& instance, const search::Side& side, const Box
   return solution;
 }
 
+// Which limit stopped a search, in the words of the options that set it.
+std::string stop_cause_text(search::StopCause cause, const SearchOptions& options) {
+  switch (cause) {
+    case search::StopCause::kTime: return "stopped by the time limit (" + figure(options.max_seconds) + " s)";
+    case search::StopCause::kNodes: return "stopped by the node limit (" + std::to_string(options.max_nodes) + " nodes)";
+    case search::StopCause::kMemory:
+      return "stopped by the memory limit (" + figure(static_cast<double>(options.max_memory) / (1024.0 * 1024.0)) +
+             " MB)";
+    case search::StopCause::kCancel: return "stopped on request (cancelled)";
+    case search::StopCause::kNone: break;
+  }
+  return "stopped by a limit";
+}
+
 // How many boxes of a cluster its representative may be refined from, until one verifies.
 constexpr std::size_t kClusterStarts = 8;
 constexpr double kRefineGrace = 1.05;
@@ -478,7 +492,8 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   if (exploration.stopped) {
     result.best_so_far = best_so_far(instance, *side, result);
     result.status = SearchStatus::kIncomplete;
-    result.message = "stopped by a limit: " + std::to_string(result.open.size()) + " cells still open";
+    result.message = stop_cause_text(exploration.cause, options) + ": " + std::to_string(result.open.size()) +
+                     " cells still open";
   } else if (result.clusters.empty()) {
     result.status = SearchStatus::kInfeasible;
     result.message = std::string("proven: no configuration within the extent") +

@@ -144,7 +144,7 @@ else
   passed=$((passed + 1))
 fi
 expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/solved.json" "$data/unit-disc.truth.json" --max-error 1e-6
-expect 5 "^INCOMPLETE: stopped by a limit" -- "$tdoa" solve "$data/unit-disc.csv" --max-nodes 500 -q -o "$work/partial.json"
+expect 5 "^INCOMPLETE: stopped by the node limit \\(500 nodes\\)" -- "$tdoa" solve "$data/unit-disc.csv" --max-nodes 500 -q -o "$work/partial.json"
 expect 0 '"status": "INCOMPLETE"' -- cat "$work/partial.json"
 # ... with the best configuration it found so far, as the last solution with a note saying so.
 expect 0 '"note": "best so far' -- cat "$work/partial.json"
