@@ -1213,8 +1213,9 @@ TEST(ReceiverSearch, JitteredRepresentativesAreFittedWithinTheExtent) {
 
 // A declared diameter is part of what the search assumes: a configuration with a source farther
 // than the diameter from a receiver explains the data only outside the searched scene, so no
-// representative may be verified there. One source is moved to 1.9 from receiver 1 (within the extent 2) straight away from the
-// receiver farthest from it, whose distance then exceeds the diameter 2; the default strategy,
+// representative may be verified there. One source is moved to 1.9 from receiver 1 (within the
+// extent 2) straight away from the receiver farthest from it, whose distance then exceeds the
+// diameter 2; the default strategy,
 // which prunes by the diameter, and the paper strategy, which does not (its cluster at the truth
 // stays), must both leave it unverified.
 TEST(ReceiverSearch, NoRepresentativeIsVerifiedBeyondTheDiameter) {

@@ -60,21 +60,18 @@ void point_ranges(const Box& hull, int i, std::string* xr, std::string* yr) {
 // The receivers of a solution, with their ranges in `hull` where the receivers were searched.
 void print_receivers(const Instance& instance, const Solution& s, const Box* hull) {
   // The range columns only where there is a hull (no trailing blanks otherwise).
-  if (hull) {
-    std::printf("  %-12s %14s %14s   %-26s %s\n", "receiver", "x", "y", "x range", "y range");
-  } else {
-    std::printf("  %-12s %14s %14s\n", "receiver", "x", "y");
-  }
+  std::printf("  %-12s %14s %14s", "receiver", "x", "y");
+  if (hull) std::printf("   %-26s %s", "x range", "y range");
+  std::printf("\n");
   for (int i = 0; i < instance.num_receivers(); ++i) {
-    const char* name = instance.receivers[static_cast<std::size_t>(i)].c_str();
-    const double x = s.configuration.receivers(0, i), y = s.configuration.receivers(1, i);
-    if (!hull) {
-      std::printf("  %-12s %14.6g %14.6g\n", name, x, y);
-      continue;
+    std::printf("  %-12s %14.6g %14.6g", instance.receivers[static_cast<std::size_t>(i)].c_str(),
+                s.configuration.receivers(0, i), s.configuration.receivers(1, i));
+    if (hull) {
+      std::string xr, yr;
+      point_ranges(*hull, i, &xr, &yr);
+      std::printf("   %-26s %s", xr.c_str(), yr.c_str());
     }
-    std::string xr, yr;
-    point_ranges(*hull, i, &xr, &yr);
-    std::printf("  %-12s %14.6g %14.6g   %-26s %s\n", name, x, y, xr.c_str(), yr.c_str());
+    std::printf("\n");
   }
 }
 
