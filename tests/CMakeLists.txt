@@ -17,6 +17,7 @@ add_executable(tdoa_tests
   clusters_test.cc
   band_linear_test.cc
   sender_search_test.cc
+  aperture_test.cc
   refine_test.cc
   far_field_test.cc
   far_field_calibration_test.cc

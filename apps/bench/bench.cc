@@ -44,12 +44,16 @@ bool inside_any(const std::vector<Box>& boxes, const Eigen::VectorXd& x) {
   return false;
 }
 
-double min_receiver_distance(const tdoa::Configuration& c) {
-  double best = std::numeric_limits<double>::infinity();
+// The smallest and the largest distance between two receivers.
+std::pair<double, double> receiver_distance_range(const tdoa::Configuration& c) {
+  double least = std::numeric_limits<double>::infinity(), most = 0;
   for (int a = 0; a < c.num_receivers(); ++a) {
-    for (int b = a + 1; b < c.num_receivers(); ++b) best = std::min(best, (c.receivers.col(a) - c.receivers.col(b)).norm());
+    for (int b = a + 1; b < c.num_receivers(); ++b) {
+      const double d = (c.receivers.col(a) - c.receivers.col(b)).norm();
+      least = std::min(least, d), most = std::max(most, d);
+    }
   }
-  return best;
+  return {least, most};
 }
 
 struct ProtocolArgs {
@@ -60,6 +64,7 @@ struct ProtocolArgs {
   double max_seconds = 60;
   int threads = 0;
   bool default_extent = false;  // drop the setup's extent and diameter (2): the search's default, about any receiver
+  std::string setup = "unit-disc";  // or "array" (a compact array, aperture 0.5)
   std::string csv = "bench_protocol.csv";
 };
 
@@ -74,6 +79,7 @@ int run_protocol(const ProtocolArgs& a) {
     for (const int m : a.signals) {
       for (int run = 0; run < a.runs; ++run) {
         tdoa::SimulationOptions sim;
+        sim.setup = *tdoa::parse_setup(a.setup);
         sim.signals = m;
         sim.seed = static_cast<std::uint64_t>(m) * 1000 + static_cast<std::uint64_t>(run);
         if (noise == "jitter") sim.uniform_noise = 5e-4;
@@ -81,9 +87,18 @@ int run_protocol(const ProtocolArgs& a) {
         if (a.default_extent) s.instance.extent.reset(), s.instance.diameter.reset();
         tdoa::Instance without_diameter = s.instance;  // "no-diameter": the extent about receiver 1 alone
         without_diameter.diameter.reset();
+        tdoa::Instance without_aperture = s.instance;  // "no-aperture": the array setup's aperture dropped
+        without_aperture.aperture.reset();
+        // "aperture": what an array size known to within a quarter gives, the receivers' true
+        // largest distance times 1.25 rounded up to a tenth (taken from the truth: a bench only).
+        tdoa::Instance with_aperture = s.instance;
+        with_aperture.aperture = std::ceil(12.5 * receiver_distance_range(s.truth).second) / 10;
         std::map<std::string, double> seconds_of;
         for (const std::string& strategy : a.strategies) {
-          const tdoa::Instance& instance = strategy == "no-diameter" ? without_diameter : s.instance;
+          const tdoa::Instance& instance = strategy == "no-diameter"   ? without_diameter
+                                           : strategy == "no-aperture" ? without_aperture
+                                           : strategy == "aperture"    ? with_aperture
+                                                                       : s.instance;
           SearchOptions options;
           options.eps = noise == "jitter" ? 1e-3 : 1e-9;
           options.width = 1e-3;
@@ -105,7 +120,7 @@ int run_protocol(const ProtocolArgs& a) {
           for (const auto& c : r.clusters) verified += c.representative.verified ? 1 : 0;
           csv << noise << ',' << m << ',' << run << ',' << sim.seed << ',' << strategy << ',' << tdoa::to_string(r.status)
               << ',' << r.nodes << ',' << r.max_open << ',' << r.seconds << ',' << (enclosed ? 1 : 0) << ','
-              << min_receiver_distance(s.truth) << ',' << r.clusters.size() << ',' << verified << '\n';
+              << receiver_distance_range(s.truth).first << ',' << r.clusters.size() << ',' << verified << '\n';
           const auto key = std::make_tuple(noise, m, strategy);
           times[key].push_back(r.seconds);
           nodes[key].push_back(static_cast<double>(r.nodes));
@@ -255,9 +270,12 @@ int main(int argc, char** argv) {
   protocol->add_option("--runs", p.runs, "Instances per m")->capture_default_str();
   protocol->add_option("--m", p.signals, "Numbers of signals")->delimiter(',');
   protocol->add_option("--noise", p.noises, "exact and/or jitter")->delimiter(',');
-  protocol->add_option("--strategies", p.strategies, "default, bisect (default without narrowing), widest (default bisecting the widest coordinate), keep-order (default with the gauge on receivers 1, 2, 3), persistent (default narrowing every small cell, --narrowing persistent), backing-off (default narrowing only while it gains, --narrowing backing-off), no-diameter (default on the instances without the setup's diameter: extent 2 about receiver 1, as before 2026-12-21), no-pair-bounds (default without the receivers' pair bounds) and/or paper")
+  protocol->add_option("--strategies", p.strategies, "default, bisect (default without narrowing), widest (default bisecting the widest coordinate), keep-order (default with the gauge on receivers 1, 2, 3), persistent (default narrowing every small cell, --narrowing persistent), backing-off (default narrowing only while it gains, --narrowing backing-off), no-diameter (default on the instances without the setup's diameter: extent 2 about receiver 1, as before 2026-12-21), no-pair-bounds (default without the receivers' pair bounds), no-aperture (default on the instances without the setup's aperture), aperture (default with the aperture 1.25 x the receivers' true largest distance, rounded up to 0.1) and/or paper")
       ->delimiter(',')
-      ->check(CLI::IsMember({"default", "bisect", "widest", "keep-order", "persistent", "backing-off", "no-diameter", "no-pair-bounds", "paper"}));
+      ->check(CLI::IsMember({"default", "bisect", "widest", "keep-order", "persistent", "backing-off", "no-diameter", "no-pair-bounds", "no-aperture", "aperture", "paper"}));
+  protocol->add_option("--setup", p.setup, "unit-disc (the paper's) or array (a compact array in the same scene, aperture 0.5)")
+      ->check(CLI::IsMember({"unit-disc", "array"}))
+      ->capture_default_str();
   protocol->add_option("--max-seconds", p.max_seconds, "Limit per search")->capture_default_str();
   protocol->add_option("--threads", p.threads, "Threads (0: all)");
   protocol->add_flag("--default-extent", p.default_extent,

@@ -28,8 +28,8 @@ Run add_simulate_command(CLI::App& app) {
   SimulationOptions& o = a->options;
   command->add_option("--setup", a->setup,
                       "unit-disc (Schindelhauer & Wendeberg), low-dimension (Ask et al.), "
-                      "far-field (Kuang et al.) or room")
-      ->check(CLI::IsMember({"unit-disc", "low-dimension", "far-field", "room"}))
+                      "far-field (Kuang et al.), room, or array (a compact array, aperture 0.5, in the unit disc's scene)")
+      ->check(CLI::IsMember({"unit-disc", "low-dimension", "far-field", "room", "array"}))
       ->capture_default_str();
   command->add_option("-n,--receivers", o.receivers, "Number of receivers (default: the setup's)");
   command->add_option("-m,--signals", o.signals, "Number of signals (default: the setup's)");

@@ -28,7 +28,7 @@ extern "C" void on_interrupt(int) { interrupted.store(true); }
 struct SolveArguments {
   std::string instance;
   std::string eps;
-  double extent = 0, diameter = 0, width = 0;
+  double extent = 0, diameter = 0, aperture = 0, width = 0;
   int threads = 0;
   std::string strategy = "default";
   bool no_narrow = false;
@@ -134,6 +134,10 @@ Run add_solve_command(CLI::App& app) {
                       "Largest distance between any two receivers or sources, e.g. the room's diagonal (default: the "
                       "instance's); the search then measures it from the receiver it puts at the origin")
       ->check(CLI::PositiveNumber);
+  command->add_option("--aperture", a->aperture,
+                      "Largest distance between any two receivers, e.g. a microphone array's size; says nothing about the "
+                      "sources (default: the instance's). A compact array searches far faster with it")
+      ->check(CLI::PositiveNumber);
   command->add_option("--width", a->width, "Target box radius (default: c*eps, at least 1e-4 x extent)");
   command->add_option("--threads", a->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
   command->add_option("--strategy", a->strategy, "default, or paper (Schindelhauer & Wendeberg's Algorithm 1)")
@@ -186,6 +190,7 @@ Run add_solve_command(CLI::App& app) {
     }
     if (a->extent > 0) options.extent = a->extent;
     if (a->diameter > 0) options.diameter = a->diameter;
+    if (a->aperture > 0) options.aperture = a->aperture;
     if (a->width > 0) options.width = a->width;
     options.threads = a->threads;
     options.strategy = a->strategy == "paper" ? SearchStrategy::kPaper : SearchStrategy::kDefault;

@@ -39,6 +39,7 @@ std::string describe_instance(const Instance& instance) {
   out += "  extent    " + (instance.extent ? exact(*instance.extent) + " " + instance.length_unit
                                             : std::string("not given")) + "\n";
   if (instance.diameter) out += "  diameter  " + exact(*instance.diameter) + " " + instance.length_unit + "\n";
+  if (instance.aperture) out += "  aperture  " + exact(*instance.aperture) + " " + instance.length_unit + "\n";
   return out;
 }
 

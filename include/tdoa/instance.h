@@ -1,5 +1,5 @@
 // An instance: the arrival times of m signals at n synchronized receivers, and what is known
-// about the setup (propagation speed, time unit, tolerance, dimension, extent, diameter).
+// about the setup (propagation speed, time unit, tolerance, dimension, extent, diameter, aperture).
 #pragma once
 
 #include <Eigen/Core>
@@ -37,6 +37,9 @@ struct Instance {
   std::optional<double> diameter;           // every two of them (receivers and sources) are
                                             // within this distance of each other (a room's
                                             // diagonal), in length units; implies extent
+  std::optional<double> aperture;           // every two receivers are within this distance of
+                                            // each other (an array's size), in length units;
+                                            // says nothing about the sources
   Mode mode = Mode::kTdoa;
   std::optional<int> receiver_dim;          // dimension spanned by the receivers (<= dim)
   std::optional<int> sender_dim;            // dimension spanned by the senders (<= dim)

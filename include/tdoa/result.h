@@ -75,6 +75,7 @@ struct Result {
   std::optional<double> extent;       // searches: sources and receivers within it of ...
   int extent_receiver = 1;            // ... this receiver (1-based)
   std::optional<double> diameter;     // searches: every two points within it, if one was used
+  std::optional<double> aperture;     // searches: every two receivers within it, if one was used
   std::vector<Solution> solutions;    // best first
   std::vector<Box> open;              // INCOMPLETE searches: the cells not yet decided
   std::vector<std::string> box_variables;  // searches: the coordinates of every box, in order

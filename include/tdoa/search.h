@@ -85,6 +85,11 @@ struct SearchOptions {
   // instance's. A diameter no larger than the extent replaces it and, being about every point,
   // lets the search reorder the receivers.
   std::optional<double> diameter;
+  // Every two receivers lie within this distance of each other (an array's size; nothing about
+  // the sources). Default: the instance's. Used by the default strategy on the receiver side and
+  // on the TDOA sender side (every receiver within it of the anchor), not by the paper's strategy
+  // nor on the TOA sender side, whose receivers are tested one by one.
+  std::optional<double> aperture;
   std::optional<double> width;   // target box radius; default c * eps, not below 1e-4 x extent
   int threads = 0;               // 0: all cores
   SearchStrategy strategy = SearchStrategy::kDefault;
@@ -150,6 +155,9 @@ struct SearchResult {
   bool extent_defaulted = false;
   bool extent_from_diameter = false;         // the extent is the diameter (about every point)
   std::optional<double> diameter;            // every two points within it, if one was used
+  std::optional<double> aperture;            // every two receivers within it, if one was given
+  bool aperture_used = false;                // whether this search used it (SearchOptions::aperture)
+  std::string aperture_unused_reason;        // given but not used: why
   int degrees_of_freedom = 0;                // unknowns - heard entries (> 0: under-determined)
   // Whether cells were narrowed (SearchOptions::narrow, for the sides that narrow), and whether
   // persistently (SearchOptions::narrowing); with kAuto, `narrowing_reason` says why it persisted.

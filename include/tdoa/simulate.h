@@ -29,6 +29,11 @@ enum class Setup {
   // A room of 8 x 6 x 3 m (8 x 6 in 2-D): receivers and sources uniform in it, speed 343 m/s,
   // one signal every 0.5 s, times in seconds.
   kRoom,
+  // A compact array in the unit-disc scene: receivers uniform in the disc (ball) of radius 1/4
+  // about the centre, so within aperture 1/2 of each other, sources uniform in the unit disc;
+  // speed 1, extent and diameter 2, aperture 0.5. (The unit disc's slowest searches are such
+  // arrays; SEARCH.md, "Aperture".)
+  kArray,
 };
 
 // Corners of a regular simplex with edge 1 (dim x (dim + 1); dim 2 or 3, else
@@ -37,7 +42,7 @@ enum class Setup {
 // far-field setup's first receivers.
 Eigen::MatrixXd regular_simplex(int dim);
 
-const char* to_string(Setup setup);         // "unit-disc", "low-dimension", "far-field", "room"
+const char* to_string(Setup setup);         // "unit-disc", "low-dimension", "far-field", "room", "array"
 std::optional<Setup> parse_setup(const std::string& name);
 
 struct SimulationOptions {

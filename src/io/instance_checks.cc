@@ -44,7 +44,7 @@ int parse_integer_value(std::string_view key, std::string_view value, const Inpu
 const std::vector<std::string>& metadata_keys() {
   static const std::vector<std::string> keys = {
       "name", "speed", "length_unit", "unit", "sample_rate", "eps", "dim",
-      "extent", "diameter", "mode", "receiver_dim", "sender_dim"};
+      "extent", "diameter", "aperture", "mode", "receiver_dim", "sender_dim"};
   return keys;
 }
 
@@ -114,6 +114,10 @@ void MetadataReader::apply(std::string_view raw_key, std::string_view raw_value,
     const double diameter = parse_number_value(key, value, where);
     if (diameter <= 0) throw InputError(where, "diameter must be positive, not " + std::string(value));
     instance.diameter = diameter;
+  } else if (key == "aperture") {
+    const double aperture = parse_number_value(key, value, where);
+    if (aperture <= 0) throw InputError(where, "aperture must be positive, not " + std::string(value));
+    instance.aperture = aperture;
   } else if (key == "mode") {
     const std::string mode = lowercase(value);
     if (mode == "tdoa") instance.mode = Mode::kTdoa;
@@ -162,6 +166,9 @@ void check_instance(const Instance& instance, const InstanceLocator& where,
   }
   if (instance.diameter && (!std::isfinite(*instance.diameter) || *instance.diameter <= 0)) {
     throw InputError(where.metadata("diameter"), "diameter must be positive and finite");
+  }
+  if (instance.aperture && (!std::isfinite(*instance.aperture) || *instance.aperture <= 0)) {
+    throw InputError(where.metadata("aperture"), "aperture must be positive and finite");
   }
 
   // Names.
@@ -244,7 +251,7 @@ void check_instance(const Instance& instance, const InstanceLocator& where,
         }
       }
     }
-    if (!instance.extent && !instance.diameter) continue;
+    if (!instance.extent && !instance.diameter && !instance.aperture) continue;
 
     // A time difference cannot exceed the distance between the two receivers, nor a time of
     // flight the distance between source and receiver; `bound` names what limits that distance.
@@ -299,6 +306,22 @@ void check_instance(const Instance& instance, const InstanceLocator& where,
         check_pair(hi, hi, diameter, "diameter", diameter, "sources and receivers are at most diameter apart");
       } else {
         check_pair(lo, hi, diameter, "diameter", diameter, "two receivers are at most diameter apart");
+      }
+    }
+    if (instance.aperture && lo != hi) {
+      // Two receivers are at most `aperture` apart, and the times of one signal at two receivers
+      // differ by at most their distance (over c) whether or not the emission time is known.
+      const double aperture = *instance.aperture;
+      const double difference = instance.times(hi, j) - instance.times(lo, j);
+      const double allowed = (aperture / c + 2 * eps) * (1 + kRelativeSlack);
+      if (difference > allowed) {
+        throw InputError(where.entry(hi, j),
+                         "time difference " + fmt(difference) + " " + unit + " between " +
+                             quoted(instance.receivers[static_cast<std::size_t>(lo)]) + " and " +
+                             quoted(instance.receivers[static_cast<std::size_t>(hi)]) + " is larger than aperture " +
+                             fmt(aperture) + " allows (" + fmt(allowed) + " " + unit +
+                             ": two receivers are at most aperture apart, at speed " + fmt(instance.speed) + " " +
+                             instance.length_unit + "/s, plus 2 eps); check the times, aperture and speed");
       }
     }
   }

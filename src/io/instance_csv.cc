@@ -279,6 +279,7 @@ std::string format_instance_csv(const Instance& instance) {
   meta("dim", std::to_string(instance.dim));
   if (instance.extent) meta("extent", io::format_number(*instance.extent));
   if (instance.diameter) meta("diameter", io::format_number(*instance.diameter));
+  if (instance.aperture) meta("aperture", io::format_number(*instance.aperture));
   if (instance.mode != Mode::kTdoa) meta("mode", to_string(instance.mode));
   if (instance.receiver_dim) meta("receiver_dim", std::to_string(*instance.receiver_dim));
   if (instance.sender_dim) meta("sender_dim", std::to_string(*instance.sender_dim));

@@ -108,6 +108,7 @@ std::string format_instance_json(const Instance& instance) {
   out["dim"] = instance.dim;
   if (instance.extent) out["extent"] = *instance.extent;
   if (instance.diameter) out["diameter"] = *instance.diameter;
+  if (instance.aperture) out["aperture"] = *instance.aperture;
   if (instance.mode != Mode::kTdoa) out["mode"] = to_string(instance.mode);
   if (instance.receiver_dim) out["receiver_dim"] = *instance.receiver_dim;
   if (instance.sender_dim) out["sender_dim"] = *instance.sender_dim;

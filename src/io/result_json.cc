@@ -101,6 +101,7 @@ std::string format_result_json(const Result& result) {
     out["extent_receiver"] = result.extent_receiver;
   }
   if (result.diameter) out["diameter"] = *result.diameter;
+  if (result.aperture) out["aperture"] = *result.aperture;
   if (result.eps_auto) {
     out["eps_auto"] = {{"eps_lo", result.eps_auto->eps_lo}, {"eps_hi", result.eps_auto->eps_hi},
                        {"closed", result.eps_auto->closed}, {"searches", result.eps_auto->searches}};
@@ -171,6 +172,7 @@ Result parse_result_json(std::string_view text, const std::string& file) {
   if (root.has("extent")) result.extent = root.number("extent");
   if (root.has("extent_receiver")) result.extent_receiver = static_cast<int>(root.integer("extent_receiver", 1, 1 << 20));
   if (root.has("diameter")) result.diameter = root.number("diameter");
+  if (root.has("aperture")) result.aperture = root.number("aperture");
   if (root.has("eps_auto")) {
     const io::JsonObjectReader bracket(root.get("eps_auto"), file, root.child_pointer("eps_auto"));
     EpsBracket read;

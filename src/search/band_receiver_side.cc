@@ -94,7 +94,7 @@ class BandReceiverSide : public Side {
   }
 
   Cell root() const override {
-    const double r = problem_.extent;
+    const double r = std::min(problem_.extent, options_.aperture);  // receivers within both of the origin
     Cell cell;
     cell.lo.assign(static_cast<std::size_t>(2 * n_ - 3), -r);
     cell.hi.assign(static_cast<std::size_t>(2 * n_ - 3), r);
@@ -116,6 +116,8 @@ class BandReceiverSide : public Side {
   std::unique_ptr<CellTest> make_test() const override { return std::make_unique<BandCellTest>(*this); }
 
   const std::vector<PairBound>& pair_bounds() const { return pair_bounds_; }
+  // Every two receivers lie within this distance: the diameter or the aperture, or any.
+  double receiver_reach() const { return std::min(problem_.diameter, options_.aperture); }
 
   // Receiver k (0-based) of a cell: 0 is the origin, 1 has x only, then (x, y) pairs.
   void receiver_boxes(const std::vector<double>& lo, const std::vector<double>& hi,
@@ -173,15 +175,17 @@ bool BandCellTest::may_hold_solution(Cell& cell, std::int64_t* uncertified) {
   for (int i = 1; i < side_.n(); ++i) {
     if (certainly_outside_extent(boxes_[static_cast<std::size_t>(i)], problem.extent)) return false;
   }
-  if (problem.diameter < problem.extent) {  // no two receivers farther apart than the diameter
+  // No two receivers farther apart than the diameter or the aperture (receiver 1 is the origin).
+  const double reach = side_.receiver_reach();
+  if (reach < problem.extent) {
     for (int i = 1; i < side_.n(); ++i) {
-      if (certainly_outside_extent(boxes_[static_cast<std::size_t>(i)], problem.diameter)) return false;
+      if (certainly_outside_extent(boxes_[static_cast<std::size_t>(i)], reach)) return false;
     }
   }
-  if (problem.diameter < kernel::kInfinity) {
+  if (reach < kernel::kInfinity) {
     for (std::size_t i = 1; i < boxes_.size(); ++i) {
       for (std::size_t k = i + 1; k < boxes_.size(); ++k) {
-        if (certainly_apart(boxes_[i], boxes_[k], problem.diameter)) return false;
+        if (certainly_apart(boxes_[i], boxes_[k], reach)) return false;
       }
     }
   }

@@ -15,6 +15,8 @@
 namespace tdoa::search {
 namespace {
 
+constexpr double kNone = std::numeric_limits<double>::infinity();  // no diameter or aperture
+
 class RingSide;
 
 class RingCellTest : public CellTest {
@@ -39,8 +41,9 @@ class RingCellTest : public CellTest {
 //     (s.x2, s.x3, s.y3, ..., s.xm, s.ym, [a.x, a.y, w_j for each j the anchor missed]).
 class RingSide : public Side {
  public:
-  RingSide(const Instance& instance, double eps, double extent, double diameter, bool pair_bounds, bool senders)
-      : senders_(senders), tdoa_(senders && instance.mode == Mode::kTdoa) {
+  RingSide(const Instance& instance, double eps, double extent, double diameter, bool pair_bounds, double aperture,
+           bool senders)
+      : senders_(senders), tdoa_(senders && instance.mode == Mode::kTdoa), aperture_(senders ? kNone : aperture) {
     const int n = instance.num_receivers(), m = instance.num_signals();
     centres_ = senders ? m : n;
     const double c = instance.speed_per_time_unit();
@@ -97,6 +100,8 @@ class RingSide : public Side {
           rings.push_back({p, 0.0, true, diameter});
         }
       }
+      // An aperture A puts every receiver within A of the anchor, itself a receiver.
+      if (tdoa_ && aperture < kNone) rings.push_back({centres_, 0.0, true, aperture});
       frees_.push_back(f);
       rings_.push_back(std::move(rings));
     }
@@ -126,9 +131,11 @@ class RingSide : public Side {
 
   Cell root() const override {
     const double b = problem_.bound;
+    // Receivers side: the centres are receivers, all within the aperture of receiver 1 (the origin).
+    const double g = std::min(b, aperture_);
     Cell cell;
-    cell.lo.assign(static_cast<std::size_t>(gauge_dims()), -b);
-    cell.hi.assign(static_cast<std::size_t>(gauge_dims()), b);
+    cell.lo.assign(static_cast<std::size_t>(gauge_dims()), -g);
+    cell.hi.assign(static_cast<std::size_t>(gauge_dims()), g);
     cell.lo[0] = 0;                     // centre 2 on the positive x-axis
     if (centres_ >= 3) cell.lo[2] = 0;  // centre 3 in the upper half plane
     if (tdoa_) {
@@ -168,17 +175,19 @@ class RingSide : public Side {
   }
 
   // Whether a centre box is certainly farther than R from an anchor that is receiver 1, or two
-  // of the centres' boxes (the anchor's among them) farther apart than the diameter.
+  // of the centres' boxes (the anchor's among them) farther apart than the diameter, or (centres
+  // that are receivers) than the aperture.
   bool centre_outside_extent(const std::vector<PointBox>& boxes) const {
     if (tdoa_ && anchor_ == 0) {
       for (int p = 0; p < centres_; ++p) {
         if (certainly_apart(boxes[static_cast<std::size_t>(p)], boxes.back(), problem_.extent)) return true;
       }
     }
-    if (problem_.diameter < std::numeric_limits<double>::infinity()) {
+    const double apart = std::min(problem_.diameter, aperture_);  // the aperture: receivers side only
+    if (apart < kNone) {
       for (std::size_t p = 0; p < boxes.size(); ++p) {  // centre 1 too: the root is a square
         for (std::size_t q = p + 1; q < boxes.size(); ++q) {
-          if (certainly_apart(boxes[p], boxes[q], problem_.diameter)) return true;
+          if (certainly_apart(boxes[p], boxes[q], apart)) return true;
         }
       }
     }
@@ -231,6 +240,7 @@ class RingSide : public Side {
 
  private:
   bool senders_, tdoa_;
+  double aperture_;  // receivers side: every two centres within it (kNone: no bound)
   int centres_ = 0;
   int anchor_ = -1;                       // TDOA senders: the searched receiver
   std::vector<double> anchor_times_;      // its arrival times (NaN: not heard)
@@ -354,13 +364,13 @@ Configuration RingSide::start(const Box& box) const {
 }  // namespace
 
 std::unique_ptr<Side> make_ring_sender_side(const Instance& instance, double eps, double extent, double diameter,
-                                            bool pair_bounds) {
-  return std::make_unique<RingSide>(instance, eps, extent, diameter, pair_bounds, /*senders=*/true);
+                                            bool pair_bounds, double aperture) {
+  return std::make_unique<RingSide>(instance, eps, extent, diameter, pair_bounds, aperture, /*senders=*/true);
 }
 
 std::unique_ptr<Side> make_ring_receiver_side(const Instance& instance, double eps, double extent, double diameter,
-                                              bool pair_bounds) {
-  return std::make_unique<RingSide>(instance, eps, extent, diameter, pair_bounds, /*senders=*/false);
+                                              bool pair_bounds, double aperture) {
+  return std::make_unique<RingSide>(instance, eps, extent, diameter, pair_bounds, aperture, /*senders=*/false);
 }
 
 }  // namespace tdoa::search

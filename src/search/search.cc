@@ -72,10 +72,10 @@ double default_extent(const Instance& instance) {
 std::unique_ptr<search::Side> make_side(const Instance& instance, SearchSide side, double eps, double extent,
                                         const search::BandSideOptions& band = {}) {
   if (side == SearchSide::kSenders) {
-    return search::make_ring_sender_side(instance, eps, extent, band.diameter, band.pair_bounds);
+    return search::make_ring_sender_side(instance, eps, extent, band.diameter, band.pair_bounds, band.aperture);
   }
   if (instance.mode == Mode::kToa) {
-    return search::make_ring_receiver_side(instance, eps, extent, band.diameter, band.pair_bounds);
+    return search::make_ring_receiver_side(instance, eps, extent, band.diameter, band.pair_bounds, band.aperture);
   }
   return search::make_band_receiver_side(instance, eps, extent, band);
 }
@@ -450,14 +450,23 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   choose_narrowing(instance, options, &result);
   result.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 
-  // The paper's Algorithm 1 knows no diameter and no pair bounds (its node counts are theirs);
-  // leaving them out only keeps more, so its claim holds all the same.
+  // The paper's Algorithm 1 knows no diameter, aperture or pair bounds (its node counts are
+  // theirs); leaving them out only keeps more, so its claim holds all the same. On the TOA sender
+  // side the receivers are tested one by one, so an aperture (about pairs of them) has no hold.
   const bool by_default = options.strategy == SearchStrategy::kDefault;
+  result.aperture = options.aperture ? options.aperture : instance.aperture;
+  result.aperture_used = result.aperture && by_default &&
+                         !(result.side == SearchSide::kSenders && instance.mode == Mode::kToa);
+  if (result.aperture && !result.aperture_used) {
+    result.aperture_unused_reason = !by_default ? "the paper strategy knows none"
+                                                : "the TOA sender side tests each receiver on its own";
+  }
+  constexpr double kNone = std::numeric_limits<double>::infinity();
   const std::unique_ptr<search::Side> side =
       make_side(instance, result.side, result.eps, result.extent,
                 {result.narrowed, result.narrowed_persistently, by_default && options.smear,
-                 by_default && options.pair_bounds,
-                 by_default ? extent.diameter : std::numeric_limits<double>::infinity()});
+                 by_default && options.pair_bounds, by_default ? extent.diameter : kNone,
+                 result.aperture_used ? *result.aperture : kNone});
   result.variables = reordered ? search::ordered_variable_names(order) : side->variables();
 
   search::Exploration exploration = search::explore(
@@ -497,7 +506,7 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   } else if (result.clusters.empty()) {
     result.status = SearchStatus::kInfeasible;
     result.message = std::string("proven: no configuration within the extent") +
-                     (result.diameter ? " and diameter" : "") +
+                     (result.diameter ? " and diameter" : "") + (result.aperture_used ? " with receivers within the aperture" : "") +
                      " explains the data at this eps";
   } else if (result.clusters.size() == 1 && result.degrees_of_freedom <= 0) {
     result.status = SearchStatus::kUnique;
@@ -645,6 +654,7 @@ std::string SearchOptions::validate(const Instance& instance) const {
   if (!(e >= 0) || !std::isfinite(e)) return "eps must be finite and not negative";
   if (extent && !(*extent > 0 && std::isfinite(*extent))) return "extent must be positive";
   if (diameter && !(*diameter > 0 && std::isfinite(*diameter))) return "diameter must be positive";
+  if (aperture && !(*aperture > 0 && std::isfinite(*aperture))) return "aperture must be positive";
   if (width && !(*width > 0 && std::isfinite(*width))) return "width must be positive";
   if (threads < 0) return "threads must not be negative";
   if (!(max_seconds > 0)) return "max_seconds must be positive";

@@ -42,6 +42,9 @@ std::string SearchResult::brief_report() const {
              : extent_from_diameter ? " (the diameter)"
              : diameter             ? ", diameter " + figure(*diameter)
                                     : "") +
+            (!aperture          ? ""
+             : aperture_used    ? ", aperture " + figure(*aperture)
+                                : ", aperture " + figure(*aperture) + " (not used: " + aperture_unused_reason + ")") +
             ", width " + figure(width) + "\n";
   if (uncertified > 0) {
     report += "  " + std::to_string(uncertified) +
@@ -62,6 +65,7 @@ Result SearchResult::to_result(const Instance& instance) const {
   result.extent = extent;
   result.extent_receiver = receiver_order.empty() ? 1 : receiver_order[0] + 1;
   result.diameter = diameter;
+  if (aperture_used) result.aperture = aperture;
   result.box_variables = variables;
   for (const SearchCluster& cluster : clusters) result.solutions.push_back(cluster.representative);
   if (best_so_far) result.solutions.push_back(*best_so_far);

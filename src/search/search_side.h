@@ -53,6 +53,8 @@ struct BandSideOptions {
   bool pair_bounds = false;
   // Every two points (receivers, sources) lie within this distance of each other, or any.
   double diameter = std::numeric_limits<double>::infinity();
+  // Every two receivers lie within this distance of each other, or any.
+  double aperture = std::numeric_limits<double>::infinity();
 };
 
 // TDOA receivers, tested signal by signal with hyperbolic bands around a focus.
@@ -63,13 +65,17 @@ std::unique_ptr<Side> make_band_receiver_side(const Instance& instance, double e
 // searched; every other point is tested on its own against annuli. Senders: TDOA or TOA;
 // receivers: TOA only (TDOA receivers use the band side).
 // With a diameter, every point is also within it of every other; with `pair_bounds`, the rings
-// bound the distances of the searched points (pair_bounds.h).
+// bound the distances of the searched points (pair_bounds.h); with an aperture, every two
+// receivers are within it (receivers side: the searched boxes; TDOA senders: each free receiver
+// and the anchor; TOA senders cannot use it, their receivers being tested one by one).
 std::unique_ptr<Side> make_ring_sender_side(const Instance& instance, double eps, double extent,
                                             double diameter = std::numeric_limits<double>::infinity(),
-                                            bool pair_bounds = false);
+                                            bool pair_bounds = false,
+                                            double aperture = std::numeric_limits<double>::infinity());
 std::unique_ptr<Side> make_ring_receiver_side(const Instance& instance, double eps, double extent,
                                               double diameter = std::numeric_limits<double>::infinity(),
-                                              bool pair_bounds = false);
+                                              bool pair_bounds = false,
+                                              double aperture = std::numeric_limits<double>::infinity());
 
 // The gauge coordinates (p2.x, p3.x, p3.y, p4.x, ...) of planar points given in any frame, after
 // moving point 1 to the origin, point 2 onto the positive x-axis and point 3 into the upper half

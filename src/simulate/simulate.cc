@@ -27,7 +27,10 @@ struct Layout {
   double speed = 1.0;
   double extent = 0.0;    // a priori bounds, from the setup, not from the drawn points
   double diameter = 0.0;  // 0: none stated
+  double aperture = 0.0;  // 0: none stated
 };
+
+constexpr double kArrayRadius = 0.25;  // the array setup's receivers lie within it of the centre
 
 Layout layout_of(const SimulationOptions& o) {
   Layout l;
@@ -48,6 +51,11 @@ Layout layout_of(const SimulationOptions& o) {
     case Setup::kFarField:
       l.dim = o.dim ? o.dim : 3, l.receivers = l.dim + 1, l.signals = 6;
       l.extent = o.distance + std::sqrt(static_cast<double>(l.dim));
+      break;
+    case Setup::kArray:
+      l.dim = o.dim ? o.dim : 2, l.receivers = 4, l.signals = 20, l.extent = 2.0;
+      l.diameter = 2.0;
+      l.aperture = 2 * kArrayRadius;
       break;
     case Setup::kRoom:
       l.dim = o.dim ? o.dim : 3, l.receivers = 6, l.signals = 12, l.speed = 343.0;
@@ -96,12 +104,13 @@ const char* to_string(Setup setup) {
     case Setup::kLowDimension: return "low-dimension";
     case Setup::kFarField: return "far-field";
     case Setup::kRoom: return "room";
+    case Setup::kArray: return "array";
   }
   return "?";
 }
 
 std::optional<Setup> parse_setup(const std::string& name) {
-  for (const Setup s : {Setup::kUnitDisc, Setup::kLowDimension, Setup::kFarField, Setup::kRoom}) {
+  for (const Setup s : {Setup::kUnitDisc, Setup::kLowDimension, Setup::kFarField, Setup::kRoom, Setup::kArray}) {
     if (name == to_string(s)) return s;
   }
   return std::nullopt;
@@ -177,6 +186,11 @@ Simulation simulate(const SimulationOptions& options) {
       for (int j = 0; j < m; ++j) truth.emission_times(j) = 0.5 * j + random.uniform(0, 0.1);
       break;
     }
+    case Setup::kArray:
+      for (int i = 0; i < n; ++i) truth.receivers.col(i) = kArrayRadius * random.in_unit_ball(dim);
+      for (int j = 0; j < m; ++j) truth.sources.col(j) = random.in_unit_ball(dim);
+      for (int j = 0; j < m; ++j) truth.emission_times(j) = random.uniform();
+      break;
   }
   if (options.toa) truth.emission_times.setZero();
 
@@ -189,6 +203,7 @@ Simulation simulate(const SimulationOptions& options) {
   instance.dim = dim;
   instance.extent = layout.extent;
   if (layout.diameter > 0) instance.diameter = layout.diameter;
+  if (layout.aperture > 0) instance.aperture = layout.aperture;
   instance.mode = options.toa ? Mode::kToa : Mode::kTdoa;
   if (options.setup == Setup::kLowDimension) {
     instance.receiver_dim = layout.receiver_dim;

@@ -57,6 +57,7 @@ expect 3 "unknown_key.csv:1:3: unknown metadata key 'sped'; did you mean 'speed'
 expect 3 "few_receivers.csv: too few receivers: 2; every method needs at least 3" -- "$tdoa" check "$bad/few_receivers.csv"
 expect 3 "few_signals.csv: too few signals: 1; every method needs at least 2" -- "$tdoa" check "$bad/few_signals.csv"
 expect 3 "heard_once.csv:3:1: signal '2' is heard by 1 receiver" -- "$tdoa" check "$bad/heard_once.csv"
+expect 3 "beyond_aperture.csv:4:5: time difference 0.5 s between 'a' and 'b' is larger than aperture 0.3 allows" -- "$tdoa" check "$bad/beyond_aperture.csv"
 expect 3 "beyond_extent.csv:4:5: time difference 0.5 s between 'a' and 'b' is larger than extent 1 allows" -- "$tdoa" check "$bad/beyond_extent.csv"
 expect 3 "syntax.json:3:33: invalid JSON" -- "$tdoa" check "$bad/syntax.json"
 expect 3 "missing.csv: cannot open" -- "$tdoa" check "$work/missing.csv"
@@ -136,6 +137,19 @@ expect 0 "boxes in the gauge of receiver 3 at the origin, 1 on the x-axis, 2 abo
 expect 5 "the diameter as extent from receiver 3" -- \
   "$tdoa" solve "$work/m5-free.csv" --eps 1e-9 --width 1e-3 --diameter 2 -q --max-nodes 1
 expect 2 "diameter" -- "$tdoa" solve "$work/m5-free.csv" --diameter -1
+# A compact array (the file's aperture 0.5: every two receivers within it): stated by check and
+# solve, kept in the result file; --aperture overrides it; the paper strategy says it uses none.
+"$tdoa" simulate --setup array -m 12 --seed 4 -o "$work/array" >/dev/null
+expect 0 "aperture  0.5 m" -- "$tdoa" check "$work/array.csv"
+expect 0 "extent 2 .the diameter., aperture 0.5, width 0.001" -- \
+  "$tdoa" solve "$work/array.csv" --width 1e-3 -q -o "$work/array.solved.json"
+expect 0 '"aperture": 0.5' -- cat "$work/array.solved.json"
+expect 0 "^PASS: best receiver max error" -- \
+  "$tdoa" compare "$work/array.solved.json" "$work/array.truth.json" --max-error 1e-6
+expect 0 "aperture 0.7, width" -- "$tdoa" solve "$work/array.csv" --width 1e-2 -q --aperture 0.7
+expect 5 "aperture 0.7 .not used: the paper strategy knows none." -- \
+  "$tdoa" solve "$work/array.csv" --width 1e-2 -q --aperture 0.7 --strategy paper --max-nodes 1
+expect 2 "aperture" -- "$tdoa" solve "$work/array.csv" --aperture -1
 grep -v '^# diameter' "$work/m5.csv" >"$work/m5-extent.csv"
 if "$tdoa" solve "$work/m5-extent.csv" --eps 1e-9 --width 1e-3 -q --max-nodes 1 2>&1 | grep -q "gauge of receiver"; then
   echo "FAIL: a search with the file's extent reordered the receivers"
