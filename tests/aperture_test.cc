@@ -1,5 +1,6 @@
 // The aperture: every two receivers within a given distance (an array's size), which the search
 // uses to discard receiver boxes and which says nothing about the sources.
+#include "search/refined_inside.h"
 #include "test_support.h"
 
 #include <tdoa/instance_io.h>
@@ -137,7 +138,7 @@ TEST(Aperture, OptionsAndWhereItIsNotUsed) {
   EXPECT_EQ(given.to_result(s.instance).aperture, 0.75);
 
   options.strategy = SearchStrategy::kPaper;
-  options.max_seconds = 2;
+  options.max_nodes = 2000;
   const SearchResult paper = search_receivers(s.instance, options);
   EXPECT_FALSE(paper.aperture_used);
   EXPECT_NE(paper.brief_report().find("not used: the paper strategy"), std::string::npos) << paper.brief_report();
@@ -176,6 +177,28 @@ TEST(Aperture, RingSidesEncloseTheTruth) {
     EXPECT_TRUE(anchored.aperture_used);
     EXPECT_TRUE(encloses(anchored, search_variables_of(tdoa.instance, anchored, tdoa.truth))) << anchored.brief_report();
   }
+}
+
+// A configuration that explains the data but has receivers farther apart than the aperture is not
+// one the search speaks for: never reported as verified, and the note says why.
+TEST(Aperture, NoRepresentativeIsVerifiedBeyondIt) {
+  const Simulation s = compact_array(4, 10, 6);
+  SearchResult result;
+  result.eps = 1e-9;
+  result.width = 1e-3;
+  result.aperture = 0.9 * spread(s.truth);
+  Solution truth;
+  truth.configuration = s.truth;
+  search::judge_solution(s.instance, result, &truth);  // not used by the search: no verdict on it
+  EXPECT_TRUE(truth.verified);
+  result.aperture_used = true;
+  search::judge_solution(s.instance, result, &truth);
+  EXPECT_FALSE(truth.verified);
+  EXPECT_NE(truth.note.find("farther apart than the aperture"), std::string::npos) << truth.note;
+  result.aperture = spread(s.truth);
+  truth.note.clear();
+  search::judge_solution(s.instance, result, &truth);
+  EXPECT_TRUE(truth.verified) << truth.note;
 }
 
 TEST(Aperture, ReadWrittenAndCheckedInInstanceFiles) {
