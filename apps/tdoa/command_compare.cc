@@ -1,5 +1,6 @@
 // tdoa compare RESULT TRUTH: errors of each solution after the best Euclidean alignment.
 #include "commands.h"
+#include "number_checks.h"
 #include "report.h"
 
 #include <tdoa/compare.h>
@@ -24,7 +25,7 @@ Run add_compare_command(CLI::App& app) {
   command->add_option("truth", a->truth, "Truth file (JSON)")->required();
   command->add_option("--max-error", a->max_error,
                       "Exit 6 unless the best solution's receivers are all within this distance")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   return [a] {
     const Result result = read_result(a->result);
     const Configuration truth = read_truth(a->truth);

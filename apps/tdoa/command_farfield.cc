@@ -1,6 +1,7 @@
 // tdoa farfield FILE: far-field factorization (Kuang et al.) with refinement, a readable summary
 // and a result file.
 #include "commands.h"
+#include "number_checks.h"
 #include "report.h"
 
 #include <tdoa/errors.h>
@@ -74,15 +75,15 @@ Run add_farfield_command(CLI::App& app) {
   command->add_option("-o,--out", a->out, "Write the result (JSON) here");
   command->add_option("--eps", a->eps, "Tolerance for the verification, in the instance's time unit "
                                        "(default: the instance's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   command->add_option("--reduction", a->reduction,
                       "How the offsets are removed before factoring: centroid (least squares) or first-receiver "
                       "(the paper's)")
       ->check(CLI::IsMember({"centroid", "first-receiver"}))->capture_default_str();
   command->add_option("--max-iterations", a->max_iterations, "Refinement iterations at most")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(kNonNegative)->capture_default_str();
   command->add_option("--lambda", a->lambda, "Initial Levenberg-Marquardt damping")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(kPositive)->capture_default_str();
   command->add_flag("--fixed-lambda", a->fixed_lambda, "Keep the damping fixed (the paper's setting)");
   command->add_option("--rank-tolerance", a->rank_tolerance,
                       "Relative singular value below which the data count as rank deficient")
@@ -90,7 +91,7 @@ Run add_farfield_command(CLI::App& app) {
   command->add_option("--near-field", a->near_field,
                       "Also refine the full near-field model from the far-field solution, sources placed this "
                       "far away (length units; in TOA mode each at the distance its offset implies); reported first")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
 
   return [a] {
     InstanceRequirements requirements;

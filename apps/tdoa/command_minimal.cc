@@ -1,6 +1,7 @@
 // tdoa minimal FILE: the minimal solver for the instance's dimensions and sizes (Ask, Kuang &
 // Astrom), every real solution written in the result schema.
 #include "commands.h"
+#include "number_checks.h"
 #include "report.h"
 
 #include <tdoa/errors.h>
@@ -40,7 +41,7 @@ Run add_minimal_command(CLI::App& app) {
   command->add_option("--case", a->name, "Solver name (default: chosen from the dimensions and sizes)");
   command->add_option("-o,--out", a->out, "Write the result (JSON) here");
   command->add_option("--eps", a->eps, "Tolerance for the verification (default: the instance's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   command->add_flag("--list", a->list, "List the cases and exit");
   return [a] {
     if (a->list) {

@@ -1,6 +1,7 @@
 // tdoa solve FILE: the certified search (receiver or sender side), with a readable summary and a
 // result file.
 #include "commands.h"
+#include "number_checks.h"
 #include "report.h"
 
 #include <tdoa/best_fit.h>
@@ -133,13 +134,13 @@ Run add_solve_command(CLI::App& app) {
   command->add_option("--diameter", a->diameter,
                       "Largest distance between any two receivers or sources, e.g. the room's diagonal (default: the "
                       "instance's); the search then measures it from the receiver it puts at the origin")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   command->add_option("--aperture", a->aperture,
                       "Largest distance between any two receivers, e.g. a microphone array's size; says nothing about the "
                       "sources (default: the instance's). A compact array searches far faster with it")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   command->add_option("--width", a->width, "Target box radius (default: c*eps, at least 1e-4 x extent)");
-  command->add_option("--threads", a->threads, "Threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  command->add_option("--threads", a->threads, "Threads (default: all cores)")->check(kNonNegative);
   command->add_option("--strategy", a->strategy, "default, or paper (Schindelhauer & Wendeberg's Algorithm 1)")
       ->check(CLI::IsMember({"default", "paper"}))->capture_default_str();
   command->add_option("--side", a->side,

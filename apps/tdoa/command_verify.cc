@@ -1,5 +1,6 @@
 // tdoa verify INSTANCE RESULT: does every solution explain every heard entry within eps?
 #include "commands.h"
+#include "number_checks.h"
 #include "report.h"
 
 #include <tdoa/errors.h>
@@ -23,7 +24,7 @@ Run add_verify_command(CLI::App& app) {
   command->add_option("instance", a->instance, "Instance file")->required();
   command->add_option("result", a->result, "Result or truth file (JSON)")->required();
   command->add_option("--eps", a->eps, "Tolerance in the instance's time unit (default: the instance's eps)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   return [a] {
     const Instance instance = read_instance(a->instance);
     const Result result = read_result(a->result);

@@ -149,7 +149,8 @@ expect 0 "^PASS: best receiver max error" -- \
 expect 0 "aperture 0.7, width" -- "$tdoa" solve "$work/array.csv" --width 1e-2 -q --aperture 0.7
 expect 5 "aperture 0.7 .not used: the paper strategy knows none." -- \
   "$tdoa" solve "$work/array.csv" --width 1e-2 -q --aperture 0.7 --strategy paper --max-nodes 1
-expect 2 "aperture" -- "$tdoa" solve "$work/array.csv" --aperture -1
+expect 2 "--aperture: must be a positive finite number, not '-1'" -- "$tdoa" solve "$work/array.csv" --aperture -1
+expect 2 "--threads: must be a finite number not below zero, not 'x'" -- "$tdoa" solve "$work/array.csv" --threads x
 grep -v '^# diameter' "$work/m5.csv" >"$work/m5-extent.csv"
 if "$tdoa" solve "$work/m5-extent.csv" --eps 1e-9 --width 1e-3 -q --max-nodes 1 2>&1 | grep -q "gauge of receiver"; then
   echo "FAIL: a search with the file's extent reordered the receivers"
