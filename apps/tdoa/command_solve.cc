@@ -258,6 +258,16 @@ Run add_solve_command(CLI::App& app) {
                 << exact(result.eps) << " " << unit << " (its clusters enclose every configuration within that eps)\n";
     }
     print_summary(instance, result);
+    // A stopped search may not know what the user does: bounds on the scene cut it down most.
+    // (The paper's strategy uses neither.)
+    const bool hint_aperture = a->strategy == "default" && !result.aperture;
+    const bool hint_diameter = a->strategy == "default" && !result.diameter;
+    if (result.status == SearchStatus::kIncomplete && !interrupted.load() && (hint_aperture || hint_diameter)) {
+      std::cout << "hint: a bound you know can shorten the search a lot:"
+                << (hint_aperture ? " --aperture A if every two receivers lie within A (an array's size);" : "")
+                << (hint_diameter ? " --diameter D if every two points of the scene do (a room's diagonal);" : "")
+                << " see docs/SEARCH.md, \"Aperture\"\n";
+    }
     if (!a->out.empty()) {
       Result written = result.to_result(instance);
       if (auto_eps) written.eps_auto = EpsBracket{fit.eps_lo, fit.eps_hi, fit.closed, fit.searches};

@@ -161,6 +161,15 @@ fi
 expect 0 "^PASS: best receiver max error" -- "$tdoa" compare "$work/solved.json" "$data/unit-disc.truth.json" --max-error 1e-6
 expect 5 "^INCOMPLETE: stopped by the node limit \\(500 nodes\\)" -- "$tdoa" solve "$data/unit-disc.csv" --max-nodes 500 -q -o "$work/partial.json"
 expect 0 '"status": "INCOMPLETE"' -- cat "$work/partial.json"
+# A stopped search names the bounds the user could add (the file has a diameter, no aperture).
+expect 5 "^hint: a bound you know can shorten the search a lot: --aperture A if every two receivers lie within A" -- \
+  "$tdoa" solve "$data/unit-disc.csv" --max-nodes 500 -q
+if "$tdoa" solve "$data/unit-disc.csv" --max-nodes 500 -q 2>&1 | grep -q -- "--diameter D"; then
+  echo "FAIL: the hint names a bound the file already gives"
+  failed=$((failed + 1))
+else
+  passed=$((passed + 1))
+fi
 # ... with the best configuration it found so far, as the last solution with a note saying so.
 expect 0 '"note": "best so far' -- cat "$work/partial.json"
 # eps auto on exact data: verified at rounding level, and nothing below it can be proven: exit 5.
