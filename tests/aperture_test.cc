@@ -201,6 +201,20 @@ TEST(Aperture, NoRepresentativeIsVerifiedBeyondIt) {
   EXPECT_TRUE(truth.verified) << truth.note;
 }
 
+// The bundled compact array (data/array.csv): with the file's aperture the search at the default
+// width is UNIQUE with a verified representative; without it, the same search takes seconds.
+TEST(Aperture, UniqueAndVerifiedOnTheBundledArray) {
+  const Instance instance = read_instance(std::string(TDOA_DATA_DIR) + "/array.csv");
+  ASSERT_EQ(instance.aperture, 0.5);
+  SearchOptions options;
+  options.max_seconds = 60;
+  const SearchResult result = search_receivers(instance, options);
+  ASSERT_EQ(result.status, SearchStatus::kUnique) << result.brief_report();
+  EXPECT_TRUE(result.aperture_used);
+  EXPECT_TRUE(result.clusters[0].representative.verified);
+  EXPECT_LE(result.clusters[0].representative.max_residual, 1e-9);
+}
+
 TEST(Aperture, ReadWrittenAndCheckedInInstanceFiles) {
   const Simulation s = compact_array(4, 6, 5);
   EXPECT_EQ(parse_instance_csv(format_instance_csv(s.instance)).aperture, 0.5);
