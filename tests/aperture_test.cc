@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
 
 namespace tdoa {
 namespace {
@@ -74,6 +76,23 @@ TEST(Aperture, ReceiverSearchEnclosesTheTruthOfCompactArrays) {
       EXPECT_TRUE(encloses(result, search_variables_of(s.instance, result, s.truth)))
           << "n " << c.n << " m " << c.m << " seed " << seed << "\n" << result.brief_report();
     }
+  }
+}
+
+// An aperture as tight as the truth allows (its largest receiver distance, less than a rounding
+// error above): the boxes at that distance stay.
+TEST(Aperture, TightApertureStillEnclosesTheTruth) {
+  for (unsigned seed = 30; seed < 34; ++seed) {
+    Simulation s = compact_array(4, 12, seed);
+    s.instance.aperture = spread(s.truth) * (1 + 1e-12);
+    SearchOptions options;
+    options.eps = 1e-9;
+    options.width = 1e-3;
+    options.keep_boxes = true;
+    options.max_seconds = 20;
+    const SearchResult result = search_receivers(s.instance, options);
+    EXPECT_TRUE(encloses(result, search_variables_of(s.instance, result, s.truth)))
+        << "seed " << seed << "\n" << result.brief_report();
   }
 }
 
