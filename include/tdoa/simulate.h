@@ -31,8 +31,8 @@ enum class Setup {
   kRoom,
   // A compact array in the unit-disc scene: receivers uniform in the disc (ball) of radius 1/4
   // about the centre, so within aperture 1/2 of each other, sources uniform in the unit disc;
-  // speed 1, extent and diameter 2, aperture 0.5. (The unit disc's slowest searches are such
-  // arrays; SEARCH.md, "Aperture".)
+  // speed 1, extent and diameter 2, aperture 0.5. (Many of the unit disc's slowest searches are
+  // of such arrays; SEARCH.md, "Aperture".)
   kArray,
 };
 

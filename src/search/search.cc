@@ -506,7 +506,8 @@ SearchResult run_search(const Instance& given, const SearchOptions& options) {
   } else if (result.clusters.empty()) {
     result.status = SearchStatus::kInfeasible;
     result.message = std::string("proven: no configuration within the extent") +
-                     (result.diameter ? " and diameter" : "") + (result.aperture_used ? " with receivers within the aperture" : "") +
+                     (result.diameter ? " and diameter" : "") +
+                     (result.aperture_used ? " with receivers within the aperture" : "") +
                      " explains the data at this eps";
   } else if (result.clusters.size() == 1 && result.degrees_of_freedom <= 0) {
     result.status = SearchStatus::kUnique;
