@@ -54,8 +54,8 @@ inline double receiver_aperture(const SearchResult& result) {
 // diameter, every receiver and source within it of every receiver (within_diameter), and given
 // an aperture, every two receivers within it: refinement can otherwise push a source out towards
 // infinity, or beyond the diameter from another receiver, where the search never looked (a
-// configuration out there, even one that explains the data, is
-// not one the search's clusters speak for).
+// configuration out there, even one that explains the data, is not one the search's clusters
+// speak for).
 inline bool refined_inside(const Eigen::VectorXd& x, const Configuration& c, const Box& region,
                            const SearchResult& result) {
   const double width = result.width;
