@@ -255,16 +255,16 @@ void check_instance(const Instance& instance, const InstanceLocator& where,
 
     // A time difference cannot exceed the distance between the two receivers, nor a time of
     // flight the distance between source and receiver; `bound` names what limits that distance.
+    // `flight`: in TOA mode, b's time of flight (else the difference of a's and b's times).
     auto check_pair = [&](int a, int b, double distance_bound, const char* bound, double bound_value,
-                          const char* why) {
-      const double difference = instance.mode == Mode::kToa
-                                    ? instance.times(b, j)
-                                    : std::abs(instance.times(b, j) - instance.times(a, j));
+                          const char* why, bool flight = true) {
+      const bool toa = flight && instance.mode == Mode::kToa;
+      const double difference = toa ? instance.times(b, j) : std::abs(instance.times(b, j) - instance.times(a, j));
       const double allowed = (distance_bound / c + 2 * eps) * (1 + kRelativeSlack);
       if (difference > allowed) {
         const std::string& sa = instance.receivers[static_cast<std::size_t>(a)];
         const std::string& sb = instance.receivers[static_cast<std::size_t>(b)];
-        std::string what = instance.mode == Mode::kToa
+        std::string what = toa
                                ? "time of flight " + fmt(difference) + " " + unit + " to " + quoted(sb)
                                : "time difference " + fmt(difference) + " " + unit + " between " +
                                      quoted(sa) + " and " + quoted(sb);
@@ -308,21 +308,11 @@ void check_instance(const Instance& instance, const InstanceLocator& where,
         check_pair(lo, hi, diameter, "diameter", diameter, "two receivers are at most diameter apart");
       }
     }
-    if (instance.aperture && lo != hi) {
+    if (instance.aperture) {
       // Two receivers are at most `aperture` apart, and the times of one signal at two receivers
       // differ by at most their distance (over c) whether or not the emission time is known.
-      const double aperture = *instance.aperture;
-      const double difference = instance.times(hi, j) - instance.times(lo, j);
-      const double allowed = (aperture / c + 2 * eps) * (1 + kRelativeSlack);
-      if (difference > allowed) {
-        throw InputError(where.entry(hi, j),
-                         "time difference " + fmt(difference) + " " + unit + " between " +
-                             quoted(instance.receivers[static_cast<std::size_t>(lo)]) + " and " +
-                             quoted(instance.receivers[static_cast<std::size_t>(hi)]) + " is larger than aperture " +
-                             fmt(aperture) + " allows (" + fmt(allowed) + " " + unit +
-                             ": two receivers are at most aperture apart, at speed " + fmt(instance.speed) + " " +
-                             instance.length_unit + "/s, plus 2 eps); check the times, aperture and speed");
-      }
+      check_pair(lo, hi, *instance.aperture, "aperture", *instance.aperture, "two receivers are at most aperture apart",
+                 /*flight=*/false);
     }
   }
 }
